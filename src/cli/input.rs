@@ -1,0 +1,303 @@
+//! Reading a photo and resolving its face layout and analysis settings from
+//! the flags shared by several commands.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use image::{GrayImage, RgbImage};
+
+use linemorph::face::WindowName;
+use linemorph::face::{detect_face, layout_from_face, parse_regions, refine_eyes, Layout, Rect};
+use linemorph::lines::LevelOfDetail;
+use linemorph::photo::{decode, DecodeLimits};
+use linemorph::portrait::{AnalysisOptions, ThresholdSource};
+use linemorph::raster::edges::{EdgeOperator, EdgeParams};
+use linemorph::raster::luma::luma;
+
+use super::CliError;
+
+/// Where the two-tone histogram is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ThresholdFrom {
+    /// The face box with a margin (robust to dark backgrounds).
+    Face,
+    /// The whole photo, as the paper did.
+    Image,
+}
+
+/// The photo and how to find the face in it.
+#[derive(Args, Debug, Clone)]
+pub struct PhotoArgs {
+    /// The photograph (JPEG or PNG).
+    pub photo: PathBuf,
+    /// The face box in photo pixels, instead of automatic detection.
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
+    pub face: Option<Rect>,
+    /// The five windows from a JSON file (as written by `linemorph regions --json`).
+    #[arg(long, value_name = "FILE.json")]
+    pub regions: Option<PathBuf>,
+}
+
+/// Settings of the two-tone illustration and of the detail-line analysis.
+#[derive(Args, Debug, Clone)]
+pub struct AnalysisArgs {
+    /// Where the Otsu histogram is taken.
+    #[arg(long, value_enum, default_value = "face")]
+    pub threshold_from: ThresholdFrom,
+    /// A fixed two-tone threshold (ink is luma <= N), instead of Otsu's.
+    #[arg(long, value_name = "N")]
+    pub threshold: Option<u8>,
+    /// Edge operator for the detail lines.
+    #[arg(long, value_name = "OP", default_value = "log+canny", value_parser = parse_operator)]
+    pub edges: EdgeOperator,
+    /// Enlargement of each window before edge detection.
+    #[arg(long, value_name = "FACTOR", default_value_t = 2.0)]
+    pub enlarge: f32,
+    /// Detail edges within this many photo pixels of a two-tone boundary are dropped.
+    #[arg(long, value_name = "PX", default_value_t = 2.0)]
+    pub contour_margin: f32,
+    /// Gaussian sigma of the LoG, in enlarged-window pixels.
+    #[arg(long, value_name = "SIGMA")]
+    pub log_sigma: Option<f32>,
+    /// LoG slope threshold, relative to the largest |LoG| (0..1).
+    #[arg(long, value_name = "T")]
+    pub log_slope: Option<f32>,
+    /// Gaussian sigma of Canny, in enlarged-window pixels.
+    #[arg(long, value_name = "SIGMA")]
+    pub canny_sigma: Option<f32>,
+    /// Canny's low hysteresis threshold, relative to the largest gradient (0..1).
+    #[arg(long, value_name = "T")]
+    pub canny_low: Option<f32>,
+    /// Canny's high hysteresis threshold, relative to the largest gradient (0..1).
+    #[arg(long, value_name = "T")]
+    pub canny_high: Option<f32>,
+    /// Gradient-magnitude threshold of Sobel, Prewitt and Roberts (default: automatic).
+    #[arg(long, value_name = "T")]
+    pub gradient_threshold: Option<f32>,
+}
+
+/// Level-of-detail flags.
+#[derive(Args, Debug, Clone)]
+pub struct LodArgs {
+    /// Minimum line length in photo pixels, for every window (default: relative to the face size).
+    #[arg(long, value_name = "PX")]
+    pub min_length: Option<f32>,
+    /// Minimum line length for one window, e.g. `--window-min-length LC=60`; repeatable.
+    #[arg(long, value_name = "NAME=PX", value_parser = parse_window_length)]
+    pub window_min_length: Vec<(WindowName, f32)>,
+    /// Leave out the isolated dots (freckles, pores).
+    #[arg(long)]
+    pub no_dots: bool,
+}
+
+fn parse_rect(s: &str) -> Result<Rect, String> {
+    let v: Vec<&str> = s.split(',').map(str::trim).collect();
+    let nums: Result<Vec<u32>, _> = v.iter().map(|p| p.parse::<u32>()).collect();
+    match nums.as_deref() {
+        Ok(&[x, y, w, h]) => Ok(Rect { x, y, w, h }),
+        _ => Err(format!(
+            "expected four non-negative integers X,Y,W,H (pixels), got `{s}`"
+        )),
+    }
+}
+
+/// Parses `X,Y,W,H` as floats (for `--view`).
+pub fn parse_frect(s: &str) -> Result<[f32; 4], String> {
+    let v: Result<Vec<f32>, _> = s.split(',').map(|p| p.trim().parse::<f32>()).collect();
+    match v.as_deref() {
+        Ok(&[x, y, w, h]) if [x, y, w, h].iter().all(|v| v.is_finite()) && w > 0.0 && h > 0.0 => {
+            Ok([x, y, w, h])
+        }
+        _ => Err(format!(
+            "expected X,Y,W,H in pixels with W and H > 0, got `{s}`"
+        )),
+    }
+}
+
+fn parse_operator(s: &str) -> Result<EdgeOperator, String> {
+    EdgeOperator::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = EdgeOperator::ALL.iter().map(|o| o.name()).collect();
+        format!(
+            "unknown edge operator `{s}`; choose one of {}",
+            names.join(", ")
+        )
+    })
+}
+
+fn parse_window_length(s: &str) -> Result<(WindowName, f32), String> {
+    let (name, px) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=PX such as LC=60, got `{s}`"))?;
+    let name = WindowName::from_name(name.trim())
+        .ok_or_else(|| format!("unknown window `{name}`; windows are LE, RE, LC, RC, FH"))?;
+    let px: f32 = px
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{px}` is not a length in pixels"))?;
+    if !(px >= 0.0 && px.is_finite()) {
+        return Err(format!("the minimum length must be >= 0, got {px}"));
+    }
+    Ok((name, px))
+}
+
+/// A decoded photo with its luma and face layout.
+pub struct LoadedPhoto {
+    /// The photo, EXIF-oriented.
+    pub rgb: RgbImage,
+    /// Its BT.601 luma.
+    pub luma: GrayImage,
+    /// The face box and the five windows.
+    pub layout: Layout,
+}
+
+/// Reads and decodes a photo file.
+pub fn read_photo(path: &Path) -> Result<RgbImage, CliError> {
+    let bytes = std::fs::read(path).map_err(|e| CliError::io(path, format!("cannot read: {e}")))?;
+    decode(&bytes, DecodeLimits::default()).map_err(|e| CliError::io(path, e.to_string()))
+}
+
+/// Reads the photo and resolves its layout: `--regions`, else `--face`,
+/// else automatic detection, else (with a warning) a centred box.
+pub fn load(args: &PhotoArgs) -> Result<LoadedPhoto, CliError> {
+    let rgb = read_photo(&args.photo)?;
+    let luma = luma(&rgb);
+    let (w, h) = rgb.dimensions();
+    let layout = if let Some(path) = &args.regions {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::io(path, format!("cannot read: {e}")))?;
+        parse_regions(&text, w, h).map_err(|e| CliError::io(path, e.to_string()))?
+    } else {
+        let face = match args.face {
+            Some(r) if r.fits_in(w, h) => r,
+            Some(r) => {
+                return Err(CliError::usage_at(
+                    &args.photo,
+                    linemorph::Error::FaceOutside {
+                        x: r.x,
+                        y: r.y,
+                        w: r.w,
+                        h: r.h,
+                        width: w,
+                        height: h,
+                    }
+                    .to_string(),
+                ))
+            }
+            None => detect_face(&luma).unwrap_or_else(|| {
+                eprintln!(
+                    "linemorph: {}: no face found; using a centred box (give --face X,Y,W,H or --regions FILE to place it)",
+                    args.photo.display()
+                );
+                centred_box(w, h)
+            }),
+        };
+        refine_eyes(&layout_from_face(face, w, h), &luma)
+    };
+    Ok(LoadedPhoto { rgb, luma, layout })
+}
+
+/// The fallback face box: a centred square of 60 % of the shorter side.
+fn centred_box(w: u32, h: u32) -> Rect {
+    let side = (w.min(h) as f32 * 0.6).round() as u32;
+    Rect {
+        x: (w - side) / 2,
+        y: (h - side) / 2,
+        w: side.max(1),
+        h: side.max(1),
+    }
+}
+
+impl AnalysisArgs {
+    /// The analysis options these flags describe, checked for range.
+    pub fn options(&self) -> Result<AnalysisOptions, CliError> {
+        let mut p = EdgeParams::default();
+        let unit = |name: &str, v: Option<f32>, dst: &mut f32| -> Result<(), CliError> {
+            if let Some(v) = v {
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(CliError::usage(format!(
+                        "--{name} must be within 0..1, got {v}"
+                    )));
+                }
+                *dst = v;
+            }
+            Ok(())
+        };
+        let sigma = |name: &str, v: Option<f32>, dst: &mut f32| -> Result<(), CliError> {
+            if let Some(v) = v {
+                if !(v > 0.0 && v <= 50.0) {
+                    return Err(CliError::usage(format!(
+                        "--{name} must be within (0, 50], got {v}"
+                    )));
+                }
+                *dst = v;
+            }
+            Ok(())
+        };
+        sigma("log-sigma", self.log_sigma, &mut p.log_sigma)?;
+        sigma("canny-sigma", self.canny_sigma, &mut p.canny_sigma)?;
+        unit("log-slope", self.log_slope, &mut p.log_slope)?;
+        unit("canny-low", self.canny_low, &mut p.canny_low)?;
+        unit("canny-high", self.canny_high, &mut p.canny_high)?;
+        if p.canny_low > p.canny_high {
+            return Err(CliError::usage(format!(
+                "--canny-low ({}) must not exceed --canny-high ({})",
+                p.canny_low, p.canny_high
+            )));
+        }
+        if let Some(t) = self.gradient_threshold {
+            if !(t >= 0.0 && t.is_finite()) {
+                return Err(CliError::usage(format!(
+                    "--gradient-threshold must be >= 0, got {t}"
+                )));
+            }
+            p.gradient_threshold = Some(t);
+        }
+        if !(self.enlarge >= 1.0 && self.enlarge <= 8.0) {
+            return Err(CliError::usage(format!(
+                "--enlarge must be within 1..8, got {}",
+                self.enlarge
+            )));
+        }
+        if !(self.contour_margin >= 0.0 && self.contour_margin <= 100.0) {
+            return Err(CliError::usage(format!(
+                "--contour-margin must be within 0..100 pixels, got {}",
+                self.contour_margin
+            )));
+        }
+        Ok(AnalysisOptions {
+            operator: self.edges,
+            edge_params: p,
+            enlarge: self.enlarge,
+            contour_margin: self.contour_margin,
+            threshold: match (self.threshold, self.threshold_from) {
+                (Some(t), _) => ThresholdSource::Fixed(t),
+                (None, ThresholdFrom::Face) => ThresholdSource::Face,
+                (None, ThresholdFrom::Image) => ThresholdSource::Image,
+            },
+        })
+    }
+}
+
+impl LodArgs {
+    /// The level of detail for a face of the given layout at a zoom.
+    pub fn lod(&self, layout: &Layout, zoom: f32) -> Result<LevelOfDetail, CliError> {
+        if let Some(m) = self.min_length {
+            if !(m >= 0.0 && m.is_finite()) {
+                return Err(CliError::usage(format!(
+                    "--min-length must be >= 0, got {m}"
+                )));
+            }
+        }
+        let mut lod = LevelOfDetail::for_face(layout.face.w as f32);
+        lod.zoom = zoom;
+        lod.keep_dots = !self.no_dots;
+        if let Some(m) = self.min_length {
+            lod.min_length = [m; 5];
+        }
+        for &(name, px) in &self.window_min_length {
+            let i = WindowName::ALL.iter().position(|&w| w == name).unwrap_or(0);
+            lod.min_length[i] = px;
+        }
+        Ok(lod)
+    }
+}

@@ -1,0 +1,59 @@
+//! Automatic face detection with the SeetaFace frontal detector.
+//!
+//! The model (1.2 MB, BSD-2-Clause, see `assets/model/LICENSE-SeetaFace`)
+//! is compiled into the binary, so detection needs no file or download at
+//! run time.
+
+use image::GrayImage;
+
+use super::{rect_clipped, Rect};
+
+const MODEL: &[u8] = include_bytes!("../../assets/model/seeta_fd_frontal_v1.0.bin");
+
+/// Longest side the detector sees: larger photos are box-filtered down
+/// first, which keeps detection near 0.1 s whatever the photo size.
+const DETECT_SIDE: u32 = 640;
+
+/// Finds the most confident frontal face in a luma image and returns its box
+/// in photo pixels, or `None` when there is none. Cost: about 0.1 s for a
+/// 512-px photo, independent of photo size above 640 px.
+pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
+    let (w, h) = luma.dimensions();
+    // The detector requires windows of at least 20 px; anything smaller
+    // has no face worth drawing.
+    if w < 24 || h < 24 {
+        return None;
+    }
+    let scale = (DETECT_SIDE as f32 / w.max(h) as f32).min(1.0);
+    let small;
+    let img = if scale < 1.0 {
+        let sw = ((w as f32 * scale).round() as u32).max(24);
+        let sh = ((h as f32 * scale).round() as u32).max(24);
+        small = image::imageops::resize(luma, sw, sh, image::imageops::FilterType::Triangle);
+        &small
+    } else {
+        luma
+    };
+    let model = rustface::read_model(std::io::Cursor::new(MODEL)).ok()?;
+    let mut detector = rustface::create_detector_with_model(model);
+    detector.set_min_face_size(20);
+    detector.set_score_thresh(2.0);
+    detector.set_pyramid_scale_factor(0.8);
+    detector.set_slide_window_step(4, 4);
+    let data = rustface::ImageData::new(img.as_raw(), img.width(), img.height());
+    let faces = detector.detect(&data);
+    let best = faces
+        .iter()
+        .max_by(|a, b| a.score().total_cmp(&b.score()))?;
+    let b = best.bbox();
+    let inv = 1.0 / scale;
+    let r = rect_clipped(
+        b.x() as f32 * inv,
+        b.y() as f32 * inv,
+        b.width() as f32 * inv,
+        b.height() as f32 * inv,
+        w,
+        h,
+    );
+    (r.w >= 8 && r.h >= 8).then_some(r)
+}

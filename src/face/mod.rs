@@ -1,0 +1,154 @@
+//! Where the face is: the face box and the five windows of the portrait
+//! generator (LE, RE: eye areas; LC, RC: cheeks; FH: forehead).
+//!
+//! "Left" and "right" are the subject's: the subject's left eye (LE) is on
+//! the right-hand side of a frontal photo.
+
+mod detect;
+mod layout;
+mod regions;
+
+pub use detect::detect_face;
+pub use layout::{layout_from_face, refine_eyes};
+pub use regions::{parse_regions, regions_json};
+
+use serde::{Deserialize, Serialize};
+
+/// An axis-aligned rectangle in photo pixels: `x, y` is the top-left corner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rect {
+    /// Left edge, pixels.
+    pub x: u32,
+    /// Top edge, pixels.
+    pub y: u32,
+    /// Width, pixels.
+    pub w: u32,
+    /// Height, pixels.
+    pub h: u32,
+}
+
+impl Rect {
+    /// Whether the rectangle is non-empty and lies wholly inside a
+    /// `width × height` image.
+    pub fn fits_in(&self, width: u32, height: u32) -> bool {
+        self.w > 0
+            && self.h > 0
+            && self.x as u64 + self.w as u64 <= width as u64
+            && self.y as u64 + self.h as u64 <= height as u64
+    }
+
+    /// The rectangle grown by `fraction` of its size on every side, then
+    /// clipped to a `width × height` image.
+    pub fn expanded(&self, fraction: f32, width: u32, height: u32) -> Rect {
+        let mx = self.w as f32 * fraction;
+        let my = self.h as f32 * fraction;
+        rect_clipped(
+            self.x as f32 - mx,
+            self.y as f32 - my,
+            self.w as f32 + 2.0 * mx,
+            self.h as f32 + 2.0 * my,
+            width,
+            height,
+        )
+    }
+
+    /// Whether the point `(x, y)` (pixels, continuous) lies inside.
+    pub fn contains(&self, x: f32, y: f32) -> bool {
+        x >= self.x as f32
+            && y >= self.y as f32
+            && x <= (self.x + self.w) as f32
+            && y <= (self.y + self.h) as f32
+    }
+}
+
+/// A rectangle from float coordinates, rounded and clipped to the image;
+/// at least 1×1 when the image is non-empty.
+pub(crate) fn rect_clipped(x: f32, y: f32, w: f32, h: f32, width: u32, height: u32) -> Rect {
+    let x0 = x.round().clamp(0.0, width.saturating_sub(1) as f32) as u32;
+    let y0 = y.round().clamp(0.0, height.saturating_sub(1) as f32) as u32;
+    let x1 = ((x + w).round().clamp(0.0, width as f32) as u32)
+        .max(x0 + 1)
+        .min(width);
+    let y1 = ((y + h).round().clamp(0.0, height as f32) as u32)
+        .max(y0 + 1)
+        .min(height);
+    Rect {
+        x: x0,
+        y: y0,
+        w: x1.saturating_sub(x0),
+        h: y1.saturating_sub(y0),
+    }
+}
+
+/// The five windows of the paper, in the order they are processed and listed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum WindowName {
+    /// The subject's left eye area (right-hand side of the photo).
+    LE,
+    /// The subject's right eye area (left-hand side of the photo).
+    RE,
+    /// The subject's left cheek.
+    LC,
+    /// The subject's right cheek.
+    RC,
+    /// The forehead.
+    FH,
+}
+
+impl WindowName {
+    /// All five, in the canonical order.
+    pub const ALL: [WindowName; 5] = [
+        WindowName::LE,
+        WindowName::RE,
+        WindowName::LC,
+        WindowName::RC,
+        WindowName::FH,
+    ];
+
+    /// The two-letter name, as in the paper.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            WindowName::LE => "LE",
+            WindowName::RE => "RE",
+            WindowName::LC => "LC",
+            WindowName::RC => "RC",
+            WindowName::FH => "FH",
+        }
+    }
+
+    /// Parses a two-letter name, case-insensitive.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|w| w.as_str().eq_ignore_ascii_case(s))
+    }
+}
+
+/// One window: a name and where it is in the photo.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Window {
+    /// Which of the five it is.
+    pub name: WindowName,
+    /// Its rectangle in photo pixels.
+    pub rect: Rect,
+}
+
+/// The face box and the five windows, for a photo of a given size.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// Photo width, pixels.
+    pub width: u32,
+    /// Photo height, pixels.
+    pub height: u32,
+    /// The face box, pixels.
+    pub face: Rect,
+    /// The five windows, one of each name, in [`WindowName::ALL`] order.
+    pub windows: Vec<Window>,
+}
+
+impl Layout {
+    /// The window with the given name.
+    pub fn window(&self, name: WindowName) -> Option<&Window> {
+        self.windows.iter().find(|w| w.name == name)
+    }
+}

@@ -1,0 +1,175 @@
+//! The portrait generator: from a photo's luma and its face layout to the
+//! two-tone illustration and the feature-line record.
+//!
+//! For each of the five windows: crop, enlarge, detect edges, drop the edges
+//! that repeat the two-tone illustration's own contours, thin to a skeleton,
+//! track the skeleton into lines and dots, and map them back to the photo.
+
+use image::GrayImage;
+
+use crate::face::{Layout, Window};
+use crate::lines::track::{chain_length, track};
+use crate::lines::{Dot, FeatureLine, FlRec};
+use crate::raster::boundary::near_boundary;
+use crate::raster::edges::{detect, EdgeOperator, EdgeParams};
+use crate::raster::otsu::{histogram, otsu_threshold, two_tone};
+use crate::raster::resize::enlarge;
+use crate::raster::thin::thin;
+use crate::raster::{Bitmap, GrayF};
+
+/// Where the Otsu histogram comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ThresholdSource {
+    /// The face box grown by a margin: robust to dark backgrounds.
+    Face,
+    /// The whole photo, as the paper did.
+    Image,
+    /// A fixed threshold: ink is `luma <= t`.
+    Fixed(u8),
+}
+
+/// How much the face box is grown, per side and as a fraction of its size,
+/// for the face histogram: enough to take in hair and the neck's shadow, so
+/// that the dark features have their share of the histogram.
+pub const FACE_HISTOGRAM_MARGIN: f32 = 0.15;
+
+/// Settings of the analysis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalysisOptions {
+    /// The edge operator for detail lines.
+    pub operator: EdgeOperator,
+    /// Its parameters (at the enlarged window's scale).
+    pub edge_params: EdgeParams,
+    /// Enlargement of each window before edge detection (default 2).
+    pub enlarge: f32,
+    /// Detail edges within this many photo pixels of a two-tone boundary
+    /// are dropped as main contours (default 2).
+    pub contour_margin: f32,
+    /// Where the two-tone threshold comes from.
+    pub threshold: ThresholdSource,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        AnalysisOptions {
+            operator: EdgeOperator::LogCanny,
+            edge_params: EdgeParams::default(),
+            enlarge: 2.0,
+            contour_margin: 2.0,
+            threshold: ThresholdSource::Face,
+        }
+    }
+}
+
+/// The result of the analysis of one photo.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Analysis {
+    /// The Otsu (or fixed) threshold used: ink is `luma <= threshold`.
+    pub threshold: u8,
+    /// The two-tone illustration, photo size.
+    pub two_tone: Bitmap,
+    /// Every tracked line and dot, before any level-of-detail filtering.
+    pub flrec: FlRec,
+}
+
+/// The threshold for `luma` by the chosen source.
+pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource) -> u8 {
+    match source {
+        ThresholdSource::Fixed(t) => t,
+        ThresholdSource::Image => otsu_threshold(&histogram(luma, None)),
+        ThresholdSource::Face => {
+            let r = layout
+                .face
+                .expanded(FACE_HISTOGRAM_MARGIN, luma.width(), luma.height());
+            otsu_threshold(&histogram(luma, Some((r.x, r.y, r.w, r.h))))
+        }
+    }
+}
+
+/// Runs the whole analysis. Cost: O(photo pixels) for the two-tone image and
+/// its distance transform, plus O(enlarged window pixels) per window.
+pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
+    let threshold = threshold_for(luma, layout, opts.threshold);
+    let tt = two_tone(luma, threshold);
+    let contours = near_boundary(&tt, opts.contour_margin);
+    let mut flrec = FlRec {
+        width: luma.width(),
+        height: luma.height(),
+        windows: layout.windows.iter().map(|&w| w.into()).collect(),
+        lines: Vec::new(),
+        dots: Vec::new(),
+    };
+    for win in &layout.windows {
+        let edges = window_edges(luma, win, opts);
+        let (sx, sy) = scales(win, &edges);
+        let kept = drop_contours(&edges, win, (sx, sy), &contours);
+        let skeleton = thin(&kept);
+        let tracks = track(&skeleton);
+        let to_photo = |(x, y): (u32, u32)| {
+            [
+                win.rect.x as f32 + x as f32 / sx,
+                win.rect.y as f32 + y as f32 / sy,
+            ]
+        };
+        // Lengths are measured at the enlarged scale, then brought back.
+        let len_scale = 2.0 / (sx + sy);
+        for chain in tracks.lines {
+            flrec.lines.push(FeatureLine {
+                window: win.name,
+                length: (chain_length(&chain.points, chain.closed) * len_scale as f64) as f32,
+                closed: chain.closed,
+                points: chain.points.iter().map(|&p| to_photo(p)).collect(),
+            });
+        }
+        for p in tracks.dots {
+            let [x, y] = to_photo(p);
+            flrec.dots.push(Dot {
+                window: win.name,
+                x,
+                y,
+            });
+        }
+    }
+    Analysis {
+        threshold,
+        two_tone: tt,
+        flrec,
+    }
+}
+
+/// The window's crop of the luma, as floats in `0..=1`.
+pub fn crop(luma: &GrayImage, win: &Window) -> GrayF {
+    let r = win.rect;
+    GrayF::from_fn(r.w as usize, r.h as usize, |x, y| {
+        luma.get_pixel(r.x + x as u32, r.y + y as u32).0[0] as f32 / 255.0
+    })
+}
+
+/// The enlarged window and its edges by the chosen operator.
+pub fn window_edges(luma: &GrayImage, win: &Window, opts: &AnalysisOptions) -> Bitmap {
+    let big = enlarge(&crop(luma, win), opts.enlarge);
+    detect(&big, opts.operator, &opts.edge_params)
+}
+
+/// The actual enlargement of a window on each axis (rounding makes it differ
+/// slightly from the requested factor).
+fn scales(win: &Window, enlarged: &Bitmap) -> (f32, f32) {
+    (
+        enlarged.width() as f32 / win.rect.w as f32,
+        enlarged.height() as f32 / win.rect.h as f32,
+    )
+}
+
+/// The edges of an enlarged window with the pixels that land near a
+/// two-tone boundary removed.
+fn drop_contours(edges: &Bitmap, win: &Window, (sx, sy): (f32, f32), near: &Bitmap) -> Bitmap {
+    let (pw, ph) = (near.width(), near.height());
+    Bitmap::from_fn(edges.width(), edges.height(), |x, y| {
+        if !edges.get(x, y) {
+            return false;
+        }
+        let px = ((win.rect.x as f32 + (x as f32 + 0.5) / sx) as usize).min(pw - 1);
+        let py = ((win.rect.y as f32 + (y as f32 + 0.5) / sy) as usize).min(ph - 1);
+        !near.get(px, py)
+    })
+}

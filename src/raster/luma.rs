@@ -1,0 +1,33 @@
+//! RGB to luma with the ITU-R BT.601 weights.
+
+use image::{GrayImage, RgbImage};
+
+/// Converts RGB to 8-bit luma, Y = 0.299 R + 0.587 G + 0.114 B.
+///
+/// Uses OpenCV's fixed-point form (weights scaled by 2^14, rounded), so
+/// the result equals `cv2.cvtColor(.., COLOR_RGB2GRAY)` bit for bit; that is
+/// what makes our Otsu thresholds comparable with OpenCV's. Cost: one pass.
+pub fn luma(rgb: &RgbImage) -> GrayImage {
+    const WR: u32 = 4899; // round(0.299 * 16384)
+    const WG: u32 = 9617; // round(0.587 * 16384)
+    const WB: u32 = 1868; // round(0.114 * 16384)
+    let raw = rgb
+        .as_raw()
+        .chunks_exact(3)
+        .map(|p| ((p[0] as u32 * WR + p[1] as u32 * WG + p[2] as u32 * WB + (1 << 13)) >> 14) as u8)
+        .collect();
+    GrayImage::from_raw(rgb.width(), rgb.height(), raw).expect("one luma byte per RGB pixel")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_match_bt601() {
+        let rgb =
+            RgbImage::from_raw(4, 1, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255]).unwrap();
+        let y = luma(&rgb);
+        assert_eq!(y.as_raw(), &vec![76, 150, 29, 255]);
+    }
+}

@@ -1,0 +1,279 @@
+//! The real binary on the bundled samples: `portrait --flrec`, `regions`,
+//! `edges`, and the errors a user sees.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_linemorph"))
+}
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("linemorph-it-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run_ok(cmd: &mut Command) -> std::process::Output {
+    let out = cmd.output().expect("binary runs");
+    assert!(
+        out.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    out
+}
+
+fn flrec(photo: &str, extra: &[&str], dir: &Path) -> Value {
+    let json = dir.join("rec.json");
+    run_ok(
+        bin()
+            .arg("portrait")
+            .arg(sample(photo))
+            .arg("-o")
+            .arg(dir.join("p.png"))
+            .arg("--flrec")
+            .arg(&json)
+            .args(extra),
+    );
+    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+}
+
+#[test]
+fn flrec_lines_are_well_formed() {
+    let dir = scratch("flrec");
+    for photo in ["grace_hopper.jpg", "woman_crying.png"] {
+        let rec = flrec(photo, &[], &dir);
+        let windows = rec["windows"].as_array().unwrap();
+        assert_eq!(windows.len(), 5);
+        let names: Vec<&str> = windows
+            .iter()
+            .map(|w| w["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["LE", "RE", "LC", "RC", "FH"]);
+        let lines = rec["lines"].as_array().unwrap();
+        assert!(lines.len() >= 10, "{photo}: only {} lines", lines.len());
+        for line in lines {
+            let w = windows
+                .iter()
+                .find(|w| w["name"] == line["window"])
+                .expect("line names a window");
+            let (wx, wy) = (w["x"].as_f64().unwrap(), w["y"].as_f64().unwrap());
+            let (ww, wh) = (w["w"].as_f64().unwrap(), w["h"].as_f64().unwrap());
+            let pts: Vec<(f64, f64)> = line["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+                .collect();
+            assert!(pts.len() >= 2);
+            for &(x, y) in &pts {
+                assert!(
+                    x >= wx && y >= wy && x < wx + ww && y < wy + wh,
+                    "{photo}: ({x},{y}) outside {w}"
+                );
+            }
+            // Enlarged ×2, so adjacent skeleton pixels are at most √2 / 2 apart.
+            let mut len = 0.0;
+            for p in pts.windows(2) {
+                let d = ((p[1].0 - p[0].0).powi(2) + (p[1].1 - p[0].1).powi(2)).sqrt();
+                assert!(
+                    d > 0.0 && d <= 0.5 * 2f64.sqrt() + 1e-4,
+                    "{photo}: step {d}"
+                );
+                len += d;
+            }
+            if line["closed"].as_bool().unwrap_or(false) {
+                let (a, b) = (pts[0], pts[pts.len() - 1]);
+                len += ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+            }
+            let recorded = line["length"].as_f64().unwrap();
+            assert!(
+                (recorded - len).abs() < 1e-2 * len.max(1.0),
+                "{photo}: length {recorded} vs {len}"
+            );
+        }
+    }
+}
+
+#[test]
+fn min_length_filters_lines() {
+    let dir = scratch("minlen");
+    let rec = flrec("grace_hopper.jpg", &["--min-length", "60"], &dir);
+    for line in rec["lines"].as_array().unwrap() {
+        assert!(line["length"].as_f64().unwrap() >= 60.0);
+    }
+    let all = flrec("grace_hopper.jpg", &["--min-length", "0"], &dir);
+    let long = rec["lines"].as_array().unwrap().len();
+    assert!(all["lines"].as_array().unwrap().len() > long);
+}
+
+#[test]
+fn zoom_brings_out_finer_lines() {
+    let dir = scratch("zoom");
+    let base = flrec("grace_hopper.jpg", &[], &dir)["lines"]
+        .as_array()
+        .unwrap()
+        .len();
+    let zoomed = flrec(
+        "grace_hopper.jpg",
+        &["--view", "150,150,200,150", "--zoom", "4"],
+        &dir,
+    );
+    assert!(zoomed["lines"].as_array().unwrap().len() > base);
+    let img = image::open(dir.join("p.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (800, 600));
+}
+
+#[test]
+fn no_details_is_exactly_the_two_tone_bitmap() {
+    let dir = scratch("nodetails");
+    let out = dir.join("tt.png");
+    run_ok(
+        bin()
+            .arg("portrait")
+            .arg(sample("astronaut.png"))
+            .args(["--threshold-from", "image", "--no-details", "-o"])
+            .arg(&out),
+    );
+    let img = image::open(&out).unwrap().to_luma8();
+    let photo = image::open(sample("astronaut.png")).unwrap().to_rgb8();
+    let y = linemorph::raster::luma::luma(&photo);
+    for (a, b) in img.pixels().zip(y.pixels()) {
+        // Otsu on the whole astronaut image is 100 (OpenCV).
+        assert_eq!(a.0[0] == 0, b.0[0] <= 100);
+        assert!(a.0[0] == 0 || a.0[0] == 255);
+    }
+}
+
+#[test]
+fn regions_round_trip_through_json() {
+    let dir = scratch("regions");
+    let json = dir.join("r.json");
+    run_ok(
+        bin()
+            .arg("regions")
+            .arg(sample("astronaut.png"))
+            .arg("-o")
+            .arg(dir.join("o.png"))
+            .arg("--json")
+            .arg(&json),
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["width"], 512);
+    assert_eq!(v["windows"].as_array().unwrap().len(), 5);
+    // The detected face is the astronaut's: around the centre-left top of the image.
+    let f = &v["face"];
+    let (fx, fw) = (f["x"].as_f64().unwrap(), f["w"].as_f64().unwrap());
+    assert!(fw > 70.0 && fw < 200.0, "face width {fw}");
+    assert!(fx > 120.0 && fx + fw < 330.0, "face x {fx}");
+    // Fed back, it is accepted and gives the same record windows.
+    let rec = flrec(
+        "astronaut.png",
+        &["--regions", json.to_str().unwrap()],
+        &dir,
+    );
+    assert_eq!(rec["windows"][0]["x"], v["windows"][0]["x"]);
+}
+
+#[test]
+fn edges_sheet_is_written() {
+    let dir = scratch("edges");
+    let out = dir.join("sheet.png");
+    run_ok(
+        bin()
+            .arg("edges")
+            .arg(sample("grace_hopper.jpg"))
+            .args(["--window", "LE", "-o"])
+            .arg(&out),
+    );
+    let img = image::open(&out).unwrap();
+    assert!(img.width() > 200 && img.height() > 100);
+}
+
+fn run_err(args: &[&str]) -> (i32, String) {
+    let out = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    (out.status.code().unwrap_or(-1), err)
+}
+
+#[test]
+fn bad_inputs_get_one_line_errors() {
+    let dir = scratch("errors");
+    let out = dir.join("x.png");
+    let out_s = out.to_str().unwrap();
+    let text = dir.join("text.png");
+    std::fs::write(&text, "not an image").unwrap();
+    let truncated = dir.join("trunc.png");
+    let bytes = std::fs::read(sample("astronaut.png")).unwrap();
+    std::fs::write(&truncated, &bytes[..bytes.len() / 3]).unwrap();
+    let tiny = dir.join("tiny.png");
+    image::RgbImage::new(8, 8).save(&tiny).unwrap();
+    let bad_json = dir.join("bad.json");
+    std::fs::write(&bad_json, "{\"width\": 512").unwrap();
+    let astro = sample("astronaut.png");
+    let astro = astro.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, i32, &str)> = vec![
+        (
+            vec!["portrait", "missing.jpg", "-o", out_s],
+            1,
+            "cannot read",
+        ),
+        (
+            vec!["portrait", text.to_str().unwrap(), "-o", out_s],
+            1,
+            "not a JPEG or PNG",
+        ),
+        (
+            vec!["portrait", truncated.to_str().unwrap(), "-o", out_s],
+            1,
+            "cannot decode",
+        ),
+        (
+            vec!["portrait", tiny.to_str().unwrap(), "-o", out_s],
+            1,
+            "at least 32×32",
+        ),
+        (
+            vec!["portrait", astro, "--face", "500,500,100,100", "-o", out_s],
+            2,
+            "not inside",
+        ),
+        (
+            vec![
+                "portrait",
+                astro,
+                "--regions",
+                bad_json.to_str().unwrap(),
+                "-o",
+                out_s,
+            ],
+            1,
+            "bad regions file",
+        ),
+        (vec!["portrait", astro, "-o", astro], 2, "over an input"),
+        (
+            vec!["portrait", astro, "--edges", "magic", "-o", out_s],
+            2,
+            "unknown edge operator",
+        ),
+    ];
+    for (args, code, msg) in cases {
+        let (got, err) = run_err(&args);
+        assert_eq!(got, code, "{args:?}: {err}");
+        assert!(err.contains(msg), "{args:?}: {err}");
+        assert!(err.trim_end().lines().count() <= 3, "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} left an output");
+    }
+}
