@@ -95,6 +95,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
     let mut flrec = FlRec {
         width: luma.width(),
         height: luma.height(),
+        scale: opts.enlarge,
         windows: layout.windows.iter().map(|&w| w.into()).collect(),
         lines: Vec::new(),
         dots: Vec::new(),

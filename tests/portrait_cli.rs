@@ -61,6 +61,8 @@ fn flrec_lines_are_well_formed() {
             .map(|w| w["name"].as_str().unwrap())
             .collect();
         assert_eq!(names, ["LE", "RE", "LC", "RC", "FH"]);
+        let scale = rec["scale"].as_f64().unwrap();
+        assert_eq!(scale, 2.0, "windows are enlarged ×2 by default");
         let lines = rec["lines"].as_array().unwrap();
         assert!(lines.len() >= 10, "{photo}: only {} lines", lines.len());
         for line in lines {
@@ -83,12 +85,12 @@ fn flrec_lines_are_well_formed() {
                     "{photo}: ({x},{y}) outside {w}"
                 );
             }
-            // Enlarged ×2, so adjacent skeleton pixels are at most √2 / 2 apart.
+            // Adjacent skeleton pixels of the enlarged window are at most √2 / scale apart.
             let mut len = 0.0;
             for p in pts.windows(2) {
                 let d = ((p[1].0 - p[0].0).powi(2) + (p[1].1 - p[0].1).powi(2)).sqrt();
                 assert!(
-                    d > 0.0 && d <= 0.5 * 2f64.sqrt() + 1e-4,
+                    d > 0.0 && d <= 2f64.sqrt() / scale + 1e-4,
                     "{photo}: step {d}"
                 );
                 len += d;

@@ -73,13 +73,18 @@ impl RecordWindow {
 }
 
 /// The whole record, serialised as
-/// `{"width":W,"height":H,"windows":[..],"lines":[..],"dots":[..]}`.
+/// `{"width":W,"height":H,"scale":S,"windows":[..],"lines":[..],"dots":[..]}`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlRec {
     /// Photo width, pixels.
     pub width: u32,
     /// Photo height, pixels.
     pub height: u32,
+    /// The enlargement of the windows the lines were traced in: points are
+    /// the top-left corners of enlarged pixels, so a point's pixel centre is
+    /// `0.5 / scale` further right and down, and consecutive points are at
+    /// most `√2 / scale` apart.
+    pub scale: f32,
     /// The five windows.
     pub windows: Vec<RecordWindow>,
     /// The detail lines.
@@ -89,7 +94,7 @@ pub struct FlRec {
 }
 
 impl FlRec {
-    /// The record as pretty-printed JSON.
+    /// The record as compact JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string(self).expect("plain data serialises")
     }
@@ -141,6 +146,7 @@ impl LevelOfDetail {
         FlRec {
             width: rec.width,
             height: rec.height,
+            scale: rec.scale,
             windows: rec.windows.clone(),
             lines: rec
                 .lines

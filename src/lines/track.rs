@@ -372,7 +372,7 @@ impl Tracker {
                 .iter()
                 .filter(|&&k| k != i && untaken(k))
                 .count();
-            if best.map_or(true, |(_, b)| onward < b) {
+            if best.is_none_or(|(_, b)| onward < b) {
                 best = Some((j, onward));
             }
         }

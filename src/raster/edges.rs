@@ -639,7 +639,9 @@ pub struct EdgeParams {
     /// LoG Gaussian standard deviation in pixels, > 0; default 2.0.
     pub log_sigma: f32,
     /// LoG zero-crossing slope threshold relative to max `|L|`, `0..=1`;
-    /// default 0.02.
+    /// default 0.05: at 0.02 (the peers' benchmark setting) skin grain in
+    /// an enlarged window becomes a maze of short loops, at 0.05 the
+    /// creases under an eye remain and most of the grain is gone.
     pub log_slope: f32,
     /// Canny Gaussian standard deviation in pixels, > 0; default 1.5.
     pub canny_sigma: f32,
@@ -656,7 +658,7 @@ impl Default for EdgeParams {
         EdgeParams {
             gradient_threshold: None,
             log_sigma: 2.0,
-            log_slope: 0.02,
+            log_slope: 0.05,
             canny_sigma: 1.5,
             canny_low: 0.08,
             canny_high: 0.2,

@@ -46,7 +46,7 @@ impl View {
 /// Ink of the two-tone layer and of the detail lines.
 const INK: [u8; 3] = [0, 0, 0];
 const PAPER: [u8; 3] = [255, 255, 255];
-const LINE: [u8; 3] = [40, 40, 40];
+const LINE: [u8; 3] = [0, 0, 0];
 
 /// Width of a detail line in output pixels at zoom 1; it grows with the
 /// square root of the zoom so that zoomed-in lines stay fine.
