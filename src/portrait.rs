@@ -91,7 +91,6 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
 pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
     let threshold = threshold_for(luma, layout, opts.threshold);
     let tt = two_tone(luma, threshold);
-    let contours = near_boundary(&tt, opts.contour_margin);
     let mut flrec = FlRec {
         width: luma.width(),
         height: luma.height(),
@@ -103,7 +102,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
     for win in &layout.windows {
         let edges = window_edges(luma, win, opts);
         let (sx, sy) = scales(win, &edges);
-        let kept = drop_contours(&edges, win, (sx, sy), &contours);
+        let kept = drop_contours(&edges, win, (sx, sy), &tt, opts.contour_margin);
         let skeleton = thin(&kept);
         let tracks = track(&skeleton);
         let to_photo = |(x, y): (u32, u32)| {
@@ -162,15 +161,34 @@ fn scales(win: &Window, enlarged: &Bitmap) -> (f32, f32) {
 }
 
 /// The edges of an enlarged window with the pixels that land near a
-/// two-tone boundary removed.
-fn drop_contours(edges: &Bitmap, win: &Window, (sx, sy): (f32, f32), near: &Bitmap) -> Bitmap {
-    let (pw, ph) = (near.width(), near.height());
+/// two-tone boundary removed. The distance transform runs on the window
+/// grown by the margin and two pixels, which sees every boundary pixel that
+/// can be within the margin of the window, at a fraction of the photo's cost.
+fn drop_contours(
+    edges: &Bitmap,
+    win: &Window,
+    (sx, sy): (f32, f32),
+    two_tone: &Bitmap,
+    margin: f32,
+) -> Bitmap {
+    let grow = margin.max(0.0).ceil() as usize + 2;
+    let (x0, y0) = (
+        (win.rect.x as usize).saturating_sub(grow),
+        (win.rect.y as usize).saturating_sub(grow),
+    );
+    let x1 = (win.rect.x as usize + win.rect.w as usize + grow).min(two_tone.width());
+    let y1 = (win.rect.y as usize + win.rect.h as usize + grow).min(two_tone.height());
+    let near = near_boundary(&two_tone.crop(x0, y0, x1 - x0, y1 - y0), margin);
     Bitmap::from_fn(edges.width(), edges.height(), |x, y| {
         if !edges.get(x, y) {
             return false;
         }
-        let px = ((win.rect.x as f32 + (x as f32 + 0.5) / sx) as usize).min(pw - 1);
-        let py = ((win.rect.y as f32 + (y as f32 + 0.5) / sy) as usize).min(ph - 1);
-        !near.get(px, py)
+        let px = (win.rect.x as f32 + (x as f32 + 0.5) / sx) as usize;
+        let py = (win.rect.y as f32 + (y as f32 + 0.5) / sy) as usize;
+        let (cx, cy) = (
+            (px - x0).min(near.width() - 1),
+            (py - y0).min(near.height() - 1),
+        );
+        !near.get(cx, cy)
     })
 }

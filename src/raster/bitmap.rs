@@ -37,6 +37,23 @@ impl Bitmap {
         }
     }
 
+    /// Wraps row-major pixels; `None` when the length is not `width × height`.
+    pub fn from_vec(width: usize, height: usize, bits: Vec<bool>) -> Option<Self> {
+        (bits.len() == width * height).then_some(Bitmap {
+            width,
+            height,
+            bits,
+        })
+    }
+
+    /// The `w × h` part whose top-left corner is `(x, y)`; pixels outside
+    /// the bitmap are paper. Cost: O(w × h).
+    pub fn crop(&self, x: usize, y: usize, w: usize, h: usize) -> Bitmap {
+        Bitmap::from_fn(w, h, |cx, cy| {
+            self.get_or_paper((x + cx) as isize, (y + cy) as isize)
+        })
+    }
+
     /// Width in pixels.
     pub fn width(&self) -> usize {
         self.width
