@@ -72,11 +72,9 @@ pub fn otsu_threshold(hist: &Histogram) -> u8 {
 
 /// The two-tone illustration: ink where `luma <= threshold`. Cost: one pass.
 pub fn two_tone(luma: &GrayImage, threshold: u8) -> Bitmap {
-    let w = luma.width() as usize;
-    let raw = luma.as_raw();
-    Bitmap::from_fn(w, luma.height() as usize, |x, y| {
-        raw[y * w + x] <= threshold
-    })
+    let bits = luma.as_raw().iter().map(|&v| v <= threshold).collect();
+    Bitmap::from_vec(luma.width() as usize, luma.height() as usize, bits)
+        .expect("one luma byte per pixel")
 }
 
 #[cfg(test)]
