@@ -13,9 +13,13 @@
 mod error;
 pub mod face;
 pub mod lines;
+pub mod morph;
 pub mod photo;
 pub mod portrait;
 pub mod raster;
 pub mod render;
+pub mod scene;
+pub mod stroke_morph;
+pub mod style;
 
 pub use error::Error;

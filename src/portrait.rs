@@ -8,14 +8,19 @@
 use image::GrayImage;
 
 use crate::face::{Layout, Window};
+use crate::lines::fit::FitParams;
 use crate::lines::track::{chain_length, track};
-use crate::lines::{Dot, FeatureLine, FlRec};
+use crate::lines::{Dot, FeatureLine, FlRec, LevelOfDetail};
 use crate::raster::boundary::near_boundary;
 use crate::raster::edges::{detect, EdgeOperator, EdgeParams};
 use crate::raster::otsu::{histogram, otsu_threshold, two_tone};
 use crate::raster::resize::enlarge;
 use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
+use crate::render::drawing::Drawing;
+use crate::render::styling::style_scene;
+use crate::scene::build_scene;
+use crate::style::Style;
 
 /// Where the Otsu histogram comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -191,4 +196,46 @@ fn drop_contours(
         );
         !near.get(cx, cy)
     })
+}
+
+/// The level of detail a style asks for: the face-relative defaults for a
+/// face box `face_width` pixels wide, replaced window by window where the
+/// style sets a minimum length, with the style's choice about dots.
+pub fn style_lod(face_width: f32, style: &Style) -> LevelOfDetail {
+    let mut lod = LevelOfDetail::for_face(face_width);
+    for (dst, src) in lod
+        .min_length
+        .iter_mut()
+        .zip(style.detail.min_length.per_window)
+    {
+        if let Some(v) = src {
+            *dst = v;
+        }
+    }
+    lod.keep_dots = style.detail.dots;
+    lod
+}
+
+/// The styled vector portrait of an analysis: the record filtered by `lod`,
+/// fitted into a scene, and styled. Returns the filtered record too (it is
+/// what `--flrec` writes). Cost: dominated by tracing and fitting the
+/// two-tone regions, O(photo pixels).
+pub fn portrait_drawing(
+    analysis: &Analysis,
+    lod: &LevelOfDetail,
+    style: &Style,
+) -> (FlRec, Drawing) {
+    let rec = lod.apply(&analysis.flrec);
+    let params = FitParams {
+        tolerance: style.fit.tolerance,
+        corner_angle: style.fit.corner_angle,
+    };
+    let scene = build_scene(
+        &analysis.two_tone,
+        &rec,
+        style.base.min_area as usize,
+        &params,
+    );
+    let drawing = style_scene(&scene, style);
+    (rec, drawing)
 }

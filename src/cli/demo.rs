@@ -1,4 +1,5 @@
-//! `linemorph demo`: every bundled sample through the portrait generator.
+//! `linemorph demo`: every bundled sample through the portrait generator,
+//! in every built-in style.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -6,10 +7,13 @@ use std::time::Instant;
 use clap::Args;
 
 use linemorph::face::regions_json;
-use linemorph::portrait::{analyze, AnalysisOptions};
-use linemorph::render::{regions_overlay, render_portrait, View};
+use linemorph::portrait::{analyze, portrait_drawing, style_lod, AnalysisOptions};
+use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::svg::to_svg;
+use linemorph::render::{regions_overlay, View};
+use linemorph::style::{builtin, builtin_names};
 
-use super::input::{load, LodArgs, PhotoArgs};
+use super::input::{load, PhotoArgs};
 use super::output::{png_bytes, write_atomic};
 use super::CliError;
 
@@ -53,11 +57,6 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
     }
     std::fs::create_dir_all(&a.out)
         .map_err(|e| CliError::io(&a.out, format!("cannot create the folder: {e}")))?;
-    let lod_args = LodArgs {
-        min_length: None,
-        window_min_length: Vec::new(),
-        no_dots: false,
-    };
     for path in &photos {
         let start = Instant::now();
         let stem = path
@@ -70,28 +69,40 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             regions: None,
         })?;
         let analysis = analyze(&photo.luma, &photo.layout, &AnalysisOptions::default());
-        let rec = lod_args.lod(&photo.layout, 1.0)?.apply(&analysis.flrec);
         let (w, h) = photo.rgb.dimensions();
-        let portrait = render_portrait(&analysis.two_tone, Some(&rec), View::whole(w, h));
-        write_atomic(&a.out.join(format!("{stem}.png")), &png_bytes(&portrait)?)?;
+        let out = |name: String| a.out.join(name);
         let overlay = regions_overlay(&photo.rgb, &photo.layout);
+        write_atomic(&out(format!("{stem}.regions.png")), &png_bytes(&overlay)?)?;
         write_atomic(
-            &a.out.join(format!("{stem}.regions.png")),
-            &png_bytes(&overlay)?,
-        )?;
-        write_atomic(
-            &a.out.join(format!("{stem}.regions.json")),
+            &out(format!("{stem}.regions.json")),
             regions_json(&photo.layout).as_bytes(),
         )?;
-        write_atomic(
-            &a.out.join(format!("{stem}.flrec.json")),
-            rec.to_json().as_bytes(),
-        )?;
+        let mut lines = 0;
+        for &style_name in builtin_names() {
+            let style = builtin(style_name).ok_or_else(|| {
+                CliError::internal(format!("built-in style {style_name} is missing"))
+            })?;
+            let lod = style_lod(photo.layout.face.w as f32, &style);
+            let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
+            lines = rec.lines.len();
+            let view = View::whole(w, h);
+            write_atomic(
+                &out(format!("{stem}.{style_name}.svg")),
+                to_svg(&drawing, view).as_bytes(),
+            )?;
+            let pixmap = render_drawing(&drawing, view)
+                .ok_or_else(|| CliError::internal("cannot render".into()))?;
+            write_atomic(
+                &out(format!("{stem}.{style_name}.png")),
+                &png_bytes(&to_rgb(&pixmap))?,
+            )?;
+            if style_name == "line-drawing" {
+                write_atomic(&out(format!("{stem}.flrec.json")), rec.to_json().as_bytes())?;
+            }
+        }
         println!(
-            "{stem}: {w}×{h}, threshold {}, {} lines, {} dots ({:.2} s) -> {}/{stem}.png",
+            "{stem}: {w}×{h}, threshold {}, {lines} lines ({:.2} s) -> {}/{stem}.*",
             analysis.threshold,
-            rec.lines.len(),
-            rec.dots.len(),
             start.elapsed().as_secs_f64(),
             a.out.display()
         );

@@ -279,24 +279,23 @@ impl AnalysisArgs {
 }
 
 impl LodArgs {
-    /// The level of detail for a face of the given layout at a zoom.
-    pub fn lod(&self, layout: &Layout, zoom: f32) -> Result<LevelOfDetail, CliError> {
+    /// `lod` with these flags applied on top: `--min-length` for every
+    /// window, then each `--window-min-length`, then `--no-dots`.
+    pub fn apply(&self, mut lod: LevelOfDetail) -> Result<LevelOfDetail, CliError> {
         if let Some(m) = self.min_length {
             if !(m >= 0.0 && m.is_finite()) {
                 return Err(CliError::usage(format!(
                     "--min-length must be >= 0, got {m}"
                 )));
             }
-        }
-        let mut lod = LevelOfDetail::for_face(layout.face.w as f32);
-        lod.zoom = zoom;
-        lod.keep_dots = !self.no_dots;
-        if let Some(m) = self.min_length {
             lod.min_length = [m; 5];
         }
         for &(name, px) in &self.window_min_length {
             let i = WindowName::ALL.iter().position(|&w| w == name).unwrap_or(0);
             lod.min_length[i] = px;
+        }
+        if self.no_dots {
+            lod.keep_dots = false;
         }
         Ok(lod)
     }

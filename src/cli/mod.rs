@@ -1,12 +1,15 @@
 //! The command-line interface: argument parsing, reading inputs, writing
 //! outputs and reporting errors. The library underneath knows no files.
 
+pub mod animate;
 pub mod demo;
 pub mod edges;
 pub mod input;
 pub mod output;
 pub mod portrait;
+pub mod preview;
 pub mod regions;
+pub mod style;
 
 use std::fmt;
 use std::path::Path;
@@ -82,13 +85,17 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Render a portrait: the two-tone illustration with the detail lines drawn over it.
+    /// Render a styled portrait (SVG or PNG): the two-tone regions and the detail strokes.
     Portrait(portrait::PortraitArgs),
     /// Draw the face box and the five windows over the photo, and write them as JSON.
     Regions(regions::RegionsArgs),
     /// Contact sheet of one window and what each edge operator finds in it.
     Edges(edges::EdgesArgs),
-    /// Render every bundled sample into a folder (portrait, regions, FLRec).
+    /// Morph between two portraits of one face (animated SVG, GIF or PNG frames).
+    Animate(animate::AnimateArgs),
+    /// List, check and preview style files.
+    Style(style::StyleArgs),
+    /// Render every bundled sample into a folder, in every built-in style.
     Demo(demo::DemoArgs),
 }
 
@@ -99,6 +106,8 @@ impl Cli {
             Command::Portrait(a) => portrait::run(a),
             Command::Regions(a) => regions::run(a),
             Command::Edges(a) => edges::run(a),
+            Command::Animate(a) => animate::run(a),
+            Command::Style(a) => style::run(a),
             Command::Demo(a) => demo::run(a),
         }
     }

@@ -1,14 +1,18 @@
-//! `linemorph portrait`: the portrait as a PNG, and optionally its FLRec.
+//! `linemorph portrait`: the styled portrait as SVG or PNG, and optionally
+//! its FLRec.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use linemorph::portrait::analyze;
-use linemorph::render::{render_portrait, View};
+use linemorph::portrait::{analyze, portrait_drawing, style_lod};
+use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::svg::to_svg;
+use linemorph::render::{render_two_tone, View};
 
 use super::input::{load, parse_frect, AnalysisArgs, LodArgs, PhotoArgs};
 use super::output::{check_not_input, png_bytes, write_atomic};
+use super::style::load_style;
 use super::CliError;
 
 /// Arguments of `linemorph portrait`.
@@ -16,9 +20,12 @@ use super::CliError;
 pub struct PortraitArgs {
     #[command(flatten)]
     photo: PhotoArgs,
-    /// Output PNG.
-    #[arg(short, long, value_name = "OUT.png")]
+    /// Output file: .svg (vector) or .png (raster).
+    #[arg(short, long, value_name = "OUT.svg|OUT.png")]
     output: PathBuf,
+    /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
+    #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
+    style: String,
     /// Also write the feature-line record as JSON.
     #[arg(long, value_name = "FLREC.json")]
     flrec: Option<PathBuf>,
@@ -32,18 +39,54 @@ pub struct PortraitArgs {
     /// Zoom factor of the view; line-length thresholds shrink by it, so finer lines appear.
     #[arg(long, value_name = "Z", default_value_t = 1.0)]
     zoom: f32,
-    /// Draw the two-tone illustration only (the PNG is exactly the two-tone bitmap).
+    /// PNG resolution: output pixels per photo pixel, on top of --zoom (no effect on detail).
+    #[arg(long, value_name = "S", conflicts_with = "width")]
+    scale: Option<f32>,
+    /// PNG width in pixels (sets --scale to fit).
+    #[arg(long, value_name = "PX")]
+    width: Option<u32>,
+    /// The two-tone illustration only: with a PNG output, exactly the two-tone bitmap.
     #[arg(long)]
     no_details: bool,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Svg,
+    Png,
+}
+
+fn output_kind(path: &Path) -> Result<Kind, CliError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => Ok(Kind::Svg),
+        Some("png") => Ok(Kind::Png),
+        _ => Err(CliError::usage_at(
+            path,
+            "unknown output type; name it .svg or .png".into(),
+        )),
+    }
+}
+
 /// Runs `linemorph portrait`.
 pub fn run(a: PortraitArgs) -> Result<(), CliError> {
+    let kind = output_kind(&a.output)?;
     if !(a.zoom > 0.0 && a.zoom <= 64.0) {
         return Err(CliError::usage(format!(
             "--zoom must be within (0, 64], got {}",
             a.zoom
         )));
+    }
+    if let Some(s) = a.scale {
+        if !(s > 0.0 && s <= 64.0) {
+            return Err(CliError::usage(format!(
+                "--scale must be within (0, 64], got {s}"
+            )));
+        }
     }
     let mut inputs = vec![a.photo.photo.as_path()];
     if let Some(r) = &a.photo.regions {
@@ -54,9 +97,10 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         check_not_input(f, &inputs)?;
     }
     let opts = a.analysis.options()?;
+    let style = load_style(&a.style)?;
     let photo = load(&a.photo)?;
     let (w, h) = photo.rgb.dimensions();
-    let view = match a.view {
+    let mut view = match a.view {
         Some([x, y, vw, vh]) => View {
             x,
             y,
@@ -69,17 +113,36 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
             ..View::whole(w, h)
         },
     };
+    let lod_zoom = view.zoom;
+    if let Some(px) = a.width {
+        view.zoom = px.max(1) as f32 / view.w;
+    } else if let Some(s) = a.scale {
+        view.zoom *= s;
+    }
     let (ow, oh) = view.output_size();
     if ow as u64 * oh as u64 > 100_000_000 {
         return Err(CliError::usage(format!(
-            "the output would be {ow}×{oh} pixels; reduce --zoom or --view"
+            "the output would be {ow}×{oh} pixels; reduce --zoom, --scale, --width or --view"
         )));
     }
     let analysis = analyze(&photo.luma, &photo.layout, &opts);
-    let lod = a.lod.lod(&photo.layout, a.zoom)?;
-    let rec = lod.apply(&analysis.flrec);
-    let img = render_portrait(&analysis.two_tone, (!a.no_details).then_some(&rec), view);
-    write_atomic(&a.output, &png_bytes(&img)?)?;
+    let mut lod = a.lod.apply(style_lod(photo.layout.face.w as f32, &style))?;
+    lod.zoom = lod_zoom;
+    if a.no_details {
+        lod.min_length = [f32::INFINITY; 5];
+        lod.keep_dots = false;
+    }
+    let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
+    let bytes = match kind {
+        Kind::Svg => to_svg(&drawing, view).into_bytes(),
+        Kind::Png if a.no_details => png_bytes(&render_two_tone(&analysis.two_tone, view))?,
+        Kind::Png => {
+            let pixmap = render_drawing(&drawing, view)
+                .ok_or_else(|| CliError::usage(format!("cannot render a {ow}×{oh} image")))?;
+            png_bytes(&to_rgb(&pixmap))?
+        }
+    };
+    write_atomic(&a.output, &bytes)?;
     if let Some(path) = &a.flrec {
         write_atomic(path, rec.to_json().as_bytes())?;
     }

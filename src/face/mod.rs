@@ -4,10 +4,12 @@
 //! "Left" and "right" are the subject's: the subject's left eye (LE) is on
 //! the right-hand side of a frontal photo.
 
+mod align;
 mod detect;
 mod layout;
 mod regions;
 
+pub use align::{align_to, is_aligned};
 pub use detect::detect_face;
 pub use layout::{layout_from_face, refine_eyes};
 pub use regions::{parse_regions, regions_json};

@@ -1,6 +1,9 @@
 //! From pixels to lines: skeleton tracking into the feature-line record.
 
+pub mod bezier;
+pub mod fit;
 pub mod flrec;
+pub mod outline;
 pub mod track;
 
 pub use flrec::{Dot, FeatureLine, FlRec, LevelOfDetail, RecordWindow};

@@ -1,11 +1,38 @@
-//! Exact Euclidean distance and feature transforms.
+//! Exact distance and feature transforms under the Euclidean (L2),
+//! city-block (L1) and chessboard (L∞) metrics.
 //!
-//! P. Felzenszwalb and D. Huttenlocher, "Distance Transforms of Sampled
-//! Functions", Theory of Computing 8 (2012): a column pass gives each pixel
-//! its squared distance to the nearest foreground pixel of its own column;
-//! a row pass takes the lower envelope of the parabolas `g(q) + (x − q)²`.
-//! Keeping the argmin of both passes gives the feature transform (a nearest
-//! foreground pixel itself) at no extra asymptotic cost: O(width × height).
+//! The algorithm is the separable lower-envelope transform of A. Meijster,
+//! J. Roerdink and W. Hesselink, "A General Algorithm for Computing Distance
+//! Transforms in Linear Time", Mathematical Morphology and its Applications
+//! to Image and Signal Processing (2000); for L2 it is the same construction
+//! as P. Felzenszwalb and D. Huttenlocher, "Distance Transforms of Sampled
+//! Functions", Theory of Computing 8 (2012).
+//!
+//! All three metrics are `d = φ(|dx|, |dy|)` with `φ` non-decreasing in
+//! `|dy|` (`√(dx² + dy²)`, `|dx| + |dy|`, `max(|dx|, |dy|)`), so the nearest
+//! foreground pixel to `(x, y)` can be found column by column:
+//! `d(x, y) = min_q φ(|x − q|, g_q(y))`, where `g_q(y)` is the vertical
+//! distance from row `y` to the nearest foreground pixel of column `q`.
+//!
+//! 1. Column pass: one downward and one upward sweep give every pixel the
+//!    nearest foreground row in its own column (the upper on ties).
+//! 2. Row pass: for each row, the lower envelope of the one-dimensional
+//!    functions `f_q(x) = φ(|x − q|, g_q)` over the columns `q` that have
+//!    foreground. For each metric two columns `i < u` have a separator
+//!    `Sep(i, u)`, the last `x` where `i` is at least as near as `u` (the set
+//!    is always a prefix), computed exactly in integers:
+//!    L2 `⌊(u² − i² + g_u² − g_i²) / 2(u − i)⌋`; L1 `⌊(g_u − g_i + i + u) / 2⌋`
+//!    when `|g_u − g_i| < u − i` (else one column is never, or always, the
+//!    nearer); L∞ `max(i + g_u, ⌊(i + u) / 2⌋)` if `g_i ≤ g_u`, else
+//!    `min(u − g_i, ⌊(i + u) / 2⌋)`. A stack scan keeps only the columns that
+//!    are nearest somewhere, then a backward sweep reads the answer off.
+//!
+//! Keeping the winning column and its row gives the feature transform (a
+//! nearest foreground pixel itself) at no extra cost. Everything is integer
+//! arithmetic, so the distances are exact, and ties go to the upper pixel
+//! within a column and the left column within a row, so the chosen feature
+//! depends only on the bitmap and the metric. Cost: O(width × height) time,
+//! the result's 8 bytes per pixel plus a few rows of scratch.
 //!
 //! Written by hand rather than taken from a crate because the morph rests on
 //! it: every ink pixel travels to the pixel this returns, so it must be exact
@@ -13,13 +40,73 @@
 
 use super::Bitmap;
 
-/// The exact Euclidean distance transform of a bitmap together with its
-/// feature transform.
+/// A distance between pixels: which "nearest" the feature transform finds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// Euclidean: `√(dx² + dy²)`. Straight-line travel; the paper's choice.
+    L2,
+    /// City block (Manhattan): `|dx| + |dy|`.
+    L1,
+    /// Chessboard (Chebyshev): `max(|dx|, |dy|)`.
+    Linf,
+}
+
+impl Metric {
+    /// All metrics, in declaration order.
+    pub const ALL: [Metric; 3] = [Metric::L2, Metric::L1, Metric::Linf];
+
+    /// The short name used on the command line and in JSON: `"l2"`, `"l1"`
+    /// or `"linf"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::L2 => "l2",
+            Metric::L1 => "l1",
+            Metric::Linf => "linf",
+        }
+    }
+
+    /// Parses a metric name, ignoring ASCII case: `l2`/`euclidean`,
+    /// `l1`/`cityblock`/`manhattan`, `linf`/`chessboard`/`chebyshev`.
+    /// `None` for anything else.
+    pub fn from_name(name: &str) -> Option<Metric> {
+        let n = name.trim().to_ascii_lowercase();
+        match n.as_str() {
+            "l2" | "euclidean" => Some(Metric::L2),
+            "l1" | "cityblock" | "city-block" | "manhattan" => Some(Metric::L1),
+            "linf" | "l-inf" | "chessboard" | "chebyshev" => Some(Metric::Linf),
+            _ => None,
+        }
+    }
+
+    /// The distance between two pixels in the metric's natural integer form:
+    /// squared for L2, plain for L1 and L∞ (pixels², pixels, pixels).
+    /// Exact for coordinate differences below 2¹⁵.
+    #[inline]
+    pub fn raw(self, dx: usize, dy: usize) -> u32 {
+        match self {
+            Metric::L2 => (dx * dx + dy * dy) as u32,
+            Metric::L1 => (dx + dy) as u32,
+            Metric::Linf => dx.max(dy) as u32,
+        }
+    }
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The exact distance transform of a bitmap under one [`Metric`], together
+/// with its feature transform (a nearest foreground pixel of every pixel).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FeatureTransform {
     width: usize,
     height: usize,
-    dist2: Vec<u32>,
+    metric: Metric,
+    /// The metric's natural integer form: squared for L2, plain otherwise.
+    raw: Vec<u32>,
+    /// Row-major index of the nearest foreground pixel.
     nearest: Vec<u32>,
 }
 
@@ -30,7 +117,10 @@ pub enum DtError {
     #[error("the image has no ink pixel to measure distances to")]
     NoForeground,
     /// The image is too large for 32-bit squared distances and indices.
-    #[error("the image is too large for the distance transform ({0} pixels)")]
+    #[error(
+        "the image is too large for the distance transform ({0} pixels); \
+         each side must be below 32768 pixels"
+    )]
     TooLarge(usize),
 }
 
@@ -45,129 +135,278 @@ impl FeatureTransform {
         self.height
     }
 
-    /// Squared Euclidean distance (pixels²) from `(x, y)` to the nearest
-    /// foreground pixel.
-    #[inline]
-    pub fn dist2(&self, x: usize, y: usize) -> u32 {
-        self.dist2[y * self.width + x]
+    /// The metric the distances are measured in.
+    pub fn metric(&self) -> Metric {
+        self.metric
     }
 
-    /// Euclidean distance in pixels from `(x, y)` to the nearest foreground
-    /// pixel.
+    /// The distance from `(x, y)` to the nearest foreground pixel in the
+    /// metric's natural integer form, as stored: the *squared* Euclidean
+    /// distance (pixels²) for L2, the plain distance (pixels) for L1 and L∞.
+    /// Comparing these is comparing distances. O(1).
+    #[inline]
+    pub fn raw(&self, x: usize, y: usize) -> u32 {
+        self.raw[y * self.width + x]
+    }
+
+    /// The squared distance (pixels²) from `(x, y)` to the nearest
+    /// foreground pixel, exact, in the transform's metric: for L2 the stored
+    /// value `dx² + dy²`; for L1 `(|dx| + |dy|)²`; for L∞ `max(|dx|, |dy|)²`.
+    /// So `dist2(x, y) <= r * r` tests "within `r`" whatever the metric. O(1).
+    #[inline]
+    pub fn dist2(&self, x: usize, y: usize) -> u32 {
+        let r = self.raw(x, y);
+        match self.metric {
+            Metric::L2 => r,
+            // Plain distances are below 2¹⁶, so their squares fit in u32.
+            Metric::L1 | Metric::Linf => r * r,
+        }
+    }
+
+    /// The distance in pixels from `(x, y)` to the nearest foreground pixel
+    /// in the transform's metric (a square root for L2, exact integers
+    /// otherwise). O(1).
     #[inline]
     pub fn distance(&self, x: usize, y: usize) -> f32 {
-        (self.dist2(x, y) as f32).sqrt()
+        let r = self.raw(x, y) as f32;
+        match self.metric {
+            Metric::L2 => r.sqrt(),
+            Metric::L1 | Metric::Linf => r,
+        }
     }
 
     /// A nearest foreground pixel of `(x, y)`. Among equally near pixels the
-    /// choice is deterministic (it depends only on the bitmap).
+    /// choice is deterministic (it depends only on the bitmap and metric).
     #[inline]
     pub fn nearest(&self, x: usize, y: usize) -> (usize, usize) {
         let i = self.nearest[y * self.width + x] as usize;
         (i % self.width, i / self.width)
     }
+
+    /// The row-major index (`y * width + x`) of a nearest foreground pixel of
+    /// the pixel with row-major index `i`. O(1); panics if `i` is out of
+    /// range, like slice indexing.
+    #[inline]
+    pub fn nearest_index(&self, i: usize) -> usize {
+        self.nearest[i] as usize
+    }
 }
 
-/// Computes the exact Euclidean distance and feature transform of the
-/// foreground (`true`) pixels. Cost: O(pixels) time, 12 bytes per pixel.
-pub fn feature_transform(fg: &Bitmap) -> Result<FeatureTransform, DtError> {
+/// Checks the preconditions shared by all metrics.
+fn check(fg: &Bitmap) -> Result<(), DtError> {
     let (w, h) = (fg.width(), fg.height());
     // Squared distances up to w² + h² and indices up to w·h must fit in u32.
     if w >= 1 << 15 || h >= 1 << 15 {
-        return Err(DtError::TooLarge(w * h));
+        return Err(DtError::TooLarge(w.saturating_mul(h)));
     }
-    if fg.count_ink() == 0 {
+    if !fg.as_slice().iter().any(|&b| b) {
         return Err(DtError::NoForeground);
     }
-    const INF: u32 = u32::MAX;
-    let bits = fg.as_slice();
+    Ok(())
+}
 
-    // Column pass: squared vertical distance and the row of the nearest
-    // foreground pixel in the same column.
-    let mut col_d2 = vec![INF; w * h];
-    let mut col_row = vec![0u32; w * h];
-    for x in 0..w {
-        let mut last: Option<usize> = None;
-        for y in 0..h {
-            if bits[y * w + x] {
-                last = Some(y);
-            }
-            if let Some(r) = last {
-                col_d2[y * w + x] = ((y - r) * (y - r)) as u32;
-                col_row[y * w + x] = r as u32;
-            }
-        }
-        let mut next: Option<usize> = None;
-        for y in (0..h).rev() {
-            if bits[y * w + x] {
-                next = Some(y);
-            }
-            if let Some(r) = next {
-                let d = ((r - y) * (r - y)) as u32;
-                // Strict `<` keeps the upper pixel on ties: deterministic.
-                if d < col_d2[y * w + x] {
-                    col_d2[y * w + x] = d;
-                    col_row[y * w + x] = r as u32;
-                }
-            }
-        }
-    }
-
-    // Row pass: lower envelope of parabolas over the columns that have a
-    // foreground pixel at all (an infinite parabola never wins).
-    let mut dist2 = vec![0u32; w * h];
-    let mut nearest = vec![0u32; w * h];
-    let mut v = vec![0usize; w]; // columns of the envelope's parabolas
-    let mut z = vec![0f64; w + 1]; // boundaries between them
+/// Computes the exact distance and feature transform of the foreground
+/// (`true`) pixels under `metric`. Cost: O(pixels) time; memory is the
+/// result's 8 bytes per pixel (the passes work in it) plus a few rows of
+/// scratch. About 10–20 ns per pixel on one core.
+pub fn feature_transform_metric(fg: &Bitmap, metric: Metric) -> Result<FeatureTransform, DtError> {
+    check(fg)?;
+    let (w, h) = (fg.width(), fg.height());
+    let mut nearest = column_pass(fg);
+    let mut raw = vec![0u32; w * h];
+    let mut rows = RowScratch::new(w);
     for y in 0..h {
-        let g = &col_d2[y * w..(y + 1) * w];
-        let mut k: isize = -1;
-        for q in 0..w {
-            if g[q] == INF {
-                continue;
-            }
-            let fq = g[q] as f64 + (q * q) as f64;
-            loop {
-                if k < 0 {
-                    k = 0;
-                    v[0] = q;
-                    z[0] = f64::NEG_INFINITY;
-                    z[1] = f64::INFINITY;
-                    break;
-                }
-                let p = v[k as usize];
-                let fp = g[p] as f64 + (p * p) as f64;
-                let s = (fq - fp) / (2.0 * (q as f64 - p as f64));
-                if s <= z[k as usize] {
-                    k -= 1;
-                } else {
-                    k += 1;
-                    v[k as usize] = q;
-                    z[k as usize] = s;
-                    z[k as usize + 1] = f64::INFINITY;
-                    break;
-                }
-            }
-        }
-        // k >= 0 here: the bitmap has foreground, so every column pass row
-        // has at least one finite entry in some column.
-        let mut j = 0usize;
-        for x in 0..w {
-            while z[j + 1] < x as f64 {
-                j += 1;
-            }
-            let q = v[j];
-            let dx = x.abs_diff(q);
-            dist2[y * w + x] = (dx * dx) as u32 + g[q];
-            nearest[y * w + x] = col_row[y * w + q] * w as u32 + q as u32;
+        let span = y * w..(y + 1) * w;
+        let (out_raw, out_nearest) = (&mut raw[span.clone()], &mut nearest[span]);
+        // The envelopes differ only in their two functions; a closure pair
+        // per metric keeps one scan, monomorphised three times.
+        match metric {
+            Metric::L2 => rows.run(
+                y,
+                out_raw,
+                out_nearest,
+                |dx, g| dx * dx + g * g,
+                |i, gi, u, gu| (u * u - i * i + gu * gu - gi * gi).div_euclid(2 * (u - i)),
+            ),
+            Metric::L1 => rows.run(
+                y,
+                out_raw,
+                out_nearest,
+                |dx, g| dx + g,
+                |i, gi, u, gu| {
+                    let c = gu - gi;
+                    if c >= u - i {
+                        FAR // i is always at least as near
+                    } else if c < i - u {
+                        -FAR // i is never as near
+                    } else {
+                        (c + i + u).div_euclid(2)
+                    }
+                },
+            ),
+            Metric::Linf => rows.run(
+                y,
+                out_raw,
+                out_nearest,
+                |dx, g| dx.max(g),
+                |i, gi, u, gu| {
+                    let mid = (i + u).div_euclid(2);
+                    if gi <= gu {
+                        (i + gu).max(mid)
+                    } else {
+                        (u - gi).min(mid)
+                    }
+                },
+            ),
         }
     }
     Ok(FeatureTransform {
         width: w,
         height: h,
-        dist2,
+        metric,
+        raw,
         nearest,
     })
+}
+
+/// Computes the exact Euclidean distance and feature transform of the
+/// foreground (`true`) pixels: [`feature_transform_metric`] with
+/// [`Metric::L2`]. Cost: O(pixels) time, 8 bytes per pixel.
+pub fn feature_transform(fg: &Bitmap) -> Result<FeatureTransform, DtError> {
+    feature_transform_metric(fg, Metric::L2)
+}
+
+/// "No foreground row in this column" in the column pass.
+const NONE: u32 = u32::MAX;
+
+/// A separator beyond any image (sides are below 2¹⁵).
+const FAR: i64 = 1 << 40;
+
+/// For every pixel, the row of the nearest foreground pixel in its own
+/// column (the upper one on ties), or [`NONE`] if the column has none.
+/// Sweeps the image row by row, all columns at once, so memory is read in
+/// order (walking each column would stride through the whole image), and
+/// without data-dependent branches.
+fn column_pass(fg: &Bitmap) -> Vec<u32> {
+    let (w, h) = (fg.width(), fg.height());
+    let bits = fg.as_slice();
+    let mut col_row = vec![NONE; w * h];
+    // Downward: the last foreground row at or above.
+    let mut seen = vec![NONE; w];
+    for y in 0..h {
+        let yy = y as u32;
+        let span = y * w..(y + 1) * w;
+        for ((s, &b), r) in seen
+            .iter_mut()
+            .zip(&bits[span.clone()])
+            .zip(&mut col_row[span])
+        {
+            *s = if b { yy } else { *s };
+            *r = *s;
+        }
+    }
+    // Upward: the next foreground row at or below replaces the one above
+    // when strictly nearer (so the upper wins ties) or when there is none.
+    seen.fill(NONE);
+    for y in (0..h).rev() {
+        let yy = y as u32;
+        let span = y * w..(y + 1) * w;
+        for ((s, &b), r) in seen
+            .iter_mut()
+            .zip(&bits[span.clone()])
+            .zip(&mut col_row[span])
+        {
+            *s = if b { yy } else { *s };
+            let up = if *r == NONE { u32::MAX } else { yy - *r };
+            // NONE − y is above any real distance, so "none below" loses.
+            let down = s.wrapping_sub(yy);
+            *r = if down < up { *s } else { *r };
+        }
+    }
+    col_row
+}
+
+/// Per-row buffers of the envelope scan, allocated once per transform.
+struct RowScratch {
+    /// The row's column-pass result, copied before it is overwritten.
+    col_row: Vec<u32>,
+    /// Columns of the envelope, left to right.
+    cols: Vec<i64>,
+    /// Their vertical distances `g`.
+    gs: Vec<i64>,
+    /// The first `x` where each envelope column is the nearest.
+    starts: Vec<i64>,
+}
+
+impl RowScratch {
+    fn new(w: usize) -> Self {
+        RowScratch {
+            col_row: vec![0; w],
+            cols: vec![0; w],
+            gs: vec![0; w],
+            starts: vec![0; w],
+        }
+    }
+
+    /// The lower envelope of `f(|x − q|, g_q)` over the columns `q` with
+    /// foreground, for row `y` (Meijster et al.'s scan). `nearest` holds the
+    /// column pass's rows on entry and the features' row-major indices on
+    /// exit; `raw` gets the distances. `sep(i, g_i, u, g_u)` is the last `x`
+    /// where column `i < u` is at least as near as `u`.
+    #[inline(always)]
+    fn run(
+        &mut self,
+        y: usize,
+        raw: &mut [u32],
+        nearest: &mut [u32],
+        f: impl Fn(i64, i64) -> i64,
+        sep: impl Fn(i64, i64, i64, i64) -> i64,
+    ) {
+        let w = nearest.len();
+        self.col_row.copy_from_slice(nearest);
+        let (cols, gs, starts) = (&mut self.cols, &mut self.gs, &mut self.starts);
+        let mut k = 0usize; // envelope size
+        for (u, &r) in self.col_row.iter().enumerate() {
+            if r == NONE {
+                continue; // an empty column is never nearest
+            }
+            let (u, gu) = (u as i64, (y as i64 - r as i64).abs());
+            // Drop envelope columns that `u` beats (strictly) where they
+            // start: by the prefix property they are beaten everywhere.
+            while k > 0 {
+                let t = starts[k - 1];
+                if f((t - cols[k - 1]).abs(), gs[k - 1]) > f((t - u).abs(), gu) {
+                    k -= 1;
+                } else {
+                    break;
+                }
+            }
+            let start = if k == 0 {
+                0
+            } else {
+                sep(cols[k - 1], gs[k - 1], u, gu) + 1
+            };
+            if start < w as i64 {
+                cols[k] = u;
+                gs[k] = gu;
+                starts[k] = start;
+                k += 1;
+            }
+        }
+        // k > 0: the image has foreground, so some column has a row; the
+        // first such column starts at x = 0 and is never dropped before a
+        // replacement that also starts at 0.
+        let mut j = k.saturating_sub(1);
+        for x in (0..w).rev() {
+            let q = cols[j];
+            let dx = (x as i64 - q).abs();
+            raw[x] = f(dx, gs[j]) as u32;
+            nearest[x] = self.col_row[q as usize] * w as u32 + q as u32;
+            if x as i64 == starts[j] && j > 0 {
+                j -= 1;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -175,11 +414,44 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn brute_d2(fg: &Bitmap, x: usize, y: usize) -> u32 {
+    fn brute_raw(fg: &Bitmap, metric: Metric, x: usize, y: usize) -> u32 {
         fg.ink_pixels()
-            .map(|(px, py)| (px.abs_diff(x).pow(2) + py.abs_diff(y).pow(2)) as u32)
+            .map(|(px, py)| metric.raw(px.abs_diff(x), py.abs_diff(y)))
             .min()
             .unwrap()
+    }
+
+    fn brute_d2(fg: &Bitmap, x: usize, y: usize) -> u32 {
+        brute_raw(fg, Metric::L2, x, y)
+    }
+
+    fn check_metric(fg: &Bitmap, metric: Metric) {
+        let ft = feature_transform_metric(fg, metric).unwrap();
+        assert_eq!(ft.metric(), metric);
+        assert_eq!((ft.width(), ft.height()), (fg.width(), fg.height()));
+        for y in 0..fg.height() {
+            for x in 0..fg.width() {
+                let d = brute_raw(fg, metric, x, y);
+                assert_eq!(ft.raw(x, y), d, "{metric} at ({x},{y})");
+                let (nx, ny) = ft.nearest(x, y);
+                assert!(
+                    fg.get(nx, ny),
+                    "{metric}: feature of ({x},{y}) is not foreground"
+                );
+                assert_eq!(
+                    metric.raw(nx.abs_diff(x), ny.abs_diff(y)),
+                    d,
+                    "{metric} at ({x},{y})"
+                );
+                assert_eq!(ft.nearest_index(y * fg.width() + x), ny * fg.width() + nx);
+                let (d2, plain) = match metric {
+                    Metric::L2 => (d, (d as f32).sqrt()),
+                    _ => (d * d, d as f32),
+                };
+                assert_eq!(ft.dist2(x, y), d2);
+                assert_eq!(ft.distance(x, y), plain);
+            }
+        }
     }
 
     fn check_against_brute_force(fg: &Bitmap) {
@@ -193,6 +465,23 @@ mod tests {
                 assert_eq!((nx.abs_diff(x).pow(2) + ny.abs_diff(y).pow(2)) as u32, d2);
             }
         }
+        for metric in Metric::ALL {
+            check_metric(fg, metric);
+        }
+    }
+
+    fn random_bitmap(w: usize, h: usize, seed: u64, density: f64) -> Bitmap {
+        let mut s = seed | 1;
+        let mut b = Bitmap::from_fn(w, h, |_, _| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 10_000) as f64 / 10_000.0 < density
+        });
+        if b.count_ink() == 0 {
+            b.set(w / 2, h / 2, true);
+        }
+        b
     }
 
     #[test]
@@ -205,6 +494,24 @@ mod tests {
             feature_transform(&Bitmap::new(0, 0)),
             Err(DtError::NoForeground)
         );
+        for metric in Metric::ALL {
+            for (w, h) in [(4, 3), (0, 0), (0, 5), (5, 0), (1, 1)] {
+                assert_eq!(
+                    feature_transform_metric(&Bitmap::new(w, h), metric),
+                    Err(DtError::NoForeground)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn too_large_is_an_error() {
+        for metric in Metric::ALL {
+            assert!(matches!(
+                feature_transform_metric(&Bitmap::new(1 << 15, 1), metric),
+                Err(DtError::TooLarge(_))
+            ));
+        }
     }
 
     #[test]
@@ -215,27 +522,75 @@ mod tests {
         assert_eq!(ft.dist2(6, 0), 16 + 9);
         assert_eq!(ft.nearest(0, 0), (2, 3));
         check_against_brute_force(&b);
+        let l1 = feature_transform_metric(&b, Metric::L1).unwrap();
+        assert_eq!(l1.raw(6, 0), 4 + 3);
+        assert_eq!(l1.dist2(6, 0), 49);
+        assert_eq!(l1.distance(6, 0), 7.0);
+        let linf = feature_transform_metric(&b, Metric::Linf).unwrap();
+        assert_eq!(linf.raw(6, 0), 4);
+        assert_eq!(linf.nearest(6, 0), (2, 3));
+        // A lone pixel in a 1×1 image.
+        let one = Bitmap::from_fn(1, 1, |_, _| true);
+        check_against_brute_force(&one);
     }
 
     #[test]
     fn full_image_and_thin_images() {
         let full = Bitmap::from_fn(5, 4, |_, _| true);
-        let ft = feature_transform(&full).unwrap();
-        assert!((0..4).all(|y| (0..5).all(|x| ft.dist2(x, y) == 0 && ft.nearest(x, y) == (x, y))));
+        for metric in Metric::ALL {
+            let ft = feature_transform_metric(&full, metric).unwrap();
+            assert!((0..4).all(|y| (0..5).all(|x| ft.raw(x, y) == 0 && ft.nearest(x, y) == (x, y))));
+        }
+        check_against_brute_force(&full);
         check_against_brute_force(&Bitmap::from_fn(9, 1, |x, _| x == 6));
         check_against_brute_force(&Bitmap::from_fn(1, 9, |_, y| y == 0 || y == 8));
+        check_against_brute_force(&Bitmap::from_fn(1, 9, |_, y| y == 4));
+        check_against_brute_force(&Bitmap::from_fn(9, 1, |x, _| x == 0 || x == 8));
+    }
+
+    #[test]
+    fn corners_of_a_large_image() {
+        // Features in opposite corners: the propagation must carry them
+        // across the whole image in both directions.
+        let mut b = Bitmap::new(40, 30);
+        b.set(39, 0, true);
+        b.set(0, 29, true);
+        check_against_brute_force(&b);
+    }
+
+    #[test]
+    fn metric_names_round_trip() {
+        for metric in Metric::ALL {
+            assert_eq!(Metric::from_name(metric.name()), Some(metric));
+            assert_eq!(metric.to_string(), metric.name());
+        }
+        assert_eq!(Metric::from_name("L2"), Some(Metric::L2));
+        assert_eq!(Metric::from_name("Chessboard"), Some(Metric::Linf));
+        assert_eq!(Metric::from_name("manhattan"), Some(Metric::L1));
+        assert_eq!(Metric::from_name("l3"), None);
+        assert_eq!(Metric::from_name(""), None);
+    }
+
+    #[test]
+    fn ties_are_deterministic() {
+        let b = random_bitmap(17, 13, 42, 0.1);
+        for metric in Metric::ALL {
+            assert_eq!(
+                feature_transform_metric(&b, metric),
+                feature_transform_metric(&b.clone(), metric)
+            );
+        }
     }
 
     proptest! {
         #[test]
         fn exact_on_random_images(w in 1usize..20, h in 1usize..20, seed in any::<u64>(), density in 0.01f64..0.6) {
-            let mut s = seed | 1;
-            let mut b = Bitmap::from_fn(w, h, |_, _| {
-                s ^= s << 13; s ^= s >> 7; s ^= s << 17;
-                (s % 10_000) as f64 / 10_000.0 < density
-            });
-            if b.count_ink() == 0 { b.set(w / 2, h / 2, true); }
-            check_against_brute_force(&b);
+            check_against_brute_force(&random_bitmap(w, h, seed, density));
+        }
+
+        #[test]
+        fn exact_on_sparse_images(w in 1usize..32, h in 1usize..32, seed in any::<u64>(), density in 0.0f64..0.02) {
+            check_against_brute_force(&random_bitmap(w, h, seed, density));
         }
     }
 }

@@ -1,0 +1,586 @@
+//! Control-point-free morphs between two line drawings by the feature
+//! transform.
+//!
+//! The method: every ink pixel `a` of drawing A travels in a straight line to
+//! its nearest ink pixel `f(a)` of B, and every ink pixel `b` of B arrives
+//! from its nearest ink pixel `g(b)` of A, where "nearest" is the exact
+//! feature transform ([`crate::raster::dt`]) under a chosen [`Metric`]. The
+//! correspondence set is
+//!
+//! `L = {(a, f(a)) | a ∈ A} ∪ {(g(b), b) | b ∈ B}`, so `|L| = |A| + |B|`,
+//!
+//! and frame `i` of `k` is `S_i = {u + (i/k)(v − u) : (u, v) ∈ L}`. (The
+//! paper prints `u − v`, a sign slip: with it `S_k` would not be B.) Taking
+//! both directions is what makes the ends exact: the `u`s are all of A (each
+//! `g(b)` is itself in A) and the `v`s all of B, so `S_0 = A` and `S_k = B`
+//! as pixel sets, and no line of either drawing is lost in the middle.
+//!
+//! Coordinates: pixel `(x, y)` is the point `(x, y)` of the integer grid, so
+//! rounding a point maps a pixel back to itself.
+//!
+//! Written by hand, not with a crate, because this is the heart of the
+//! method and its details are the result: which pixel pairs with which
+//! (deterministic ties from the feature transform), the exact end frames,
+//! and the order of the pairs in the JSON export.
+//!
+//! Cost: [`correspondences`] is two feature transforms, O(pixels); each
+//! frame is O(|L|) for the points plus O(pixels) to clear its canvas, with
+//! no allocation per point (the `_into` variants reuse the canvas).
+
+use crate::raster::dt::{feature_transform_metric, DtError, FeatureTransform, Metric};
+use crate::raster::{Bitmap, GrayF};
+
+/// The straight-line correspondences `L` between the ink of two drawings of
+/// the same size.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Correspondences {
+    /// Width of both drawings, pixels.
+    pub width: u32,
+    /// Height of both drawings, pixels.
+    pub height: u32,
+    /// The metric "nearest" was measured in.
+    pub metric: Metric,
+    /// Number of pairs `(a, f(a))` that start at an ink pixel of A; they come
+    /// first in [`pairs`](Self::pairs), in row-major order of `a`.
+    pub from_a: usize,
+    /// Number of pairs `(g(b), b)` that end at an ink pixel of B; they follow,
+    /// in row-major order of `b`.
+    pub from_b: usize,
+    /// `[ux, uy, vx, vy]`: a pixel `u` of A travels to a pixel `v` of B.
+    pub pairs: Vec<[u32; 4]>,
+}
+
+/// Why a morph could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum MorphError {
+    /// The two drawings differ in size.
+    #[error(
+        "the two drawings differ in size: A is {a_width}×{a_height} pixels, \
+         B is {b_width}×{b_height}; render both at the same size before morphing"
+    )]
+    SizeMismatch {
+        /// Width of A, pixels.
+        a_width: usize,
+        /// Height of A, pixels.
+        a_height: usize,
+        /// Width of B, pixels.
+        b_width: usize,
+        /// Height of B, pixels.
+        b_height: usize,
+    },
+    /// Drawing A has no ink, so nothing can travel from it.
+    #[error(
+        "drawing A has no ink pixel, so there is nothing to morph from; \
+         check that the first portrait produced any lines"
+    )]
+    NoInkA,
+    /// Drawing B has no ink, so nothing can travel to it.
+    #[error(
+        "drawing B has no ink pixel, so there is nothing to morph to; \
+         check that the second portrait produced any lines"
+    )]
+    NoInkB,
+    /// Zero steps were asked for: `i/k` is undefined.
+    #[error("the morph needs at least one step from A to B (k = 0); ask for k ≥ 1")]
+    NoSteps,
+    /// A frame index past the last frame.
+    #[error("frame {i} does not exist: the frames of a {k}-step morph are 0..={k}")]
+    FrameOutOfRange {
+        /// The frame asked for.
+        i: usize,
+        /// The number of steps.
+        k: usize,
+    },
+    /// The drawings are too large for the feature transform.
+    #[error(
+        "the drawings are too large to morph ({width}×{height} pixels); \
+         each side must be below 32768 pixels"
+    )]
+    TooLarge {
+        /// Width, pixels.
+        width: usize,
+        /// Height, pixels.
+        height: usize,
+    },
+}
+
+/// Computes the correspondences `L` from A to B under `metric`: for each ink
+/// pixel of A its nearest ink pixel of B, then for each ink pixel of B its
+/// nearest ink pixel of A (both in row-major order).
+///
+/// Errors: the sizes differ ([`MorphError::SizeMismatch`], checked first), A
+/// or B has no ink ([`MorphError::NoInkA`], [`MorphError::NoInkB`]), or a
+/// side is 32768 pixels or more ([`MorphError::TooLarge`]).
+///
+/// Cost: two feature transforms, O(pixels) time; the result holds 16 bytes
+/// per ink pixel of A and of B. Deterministic.
+pub fn correspondences(
+    a: &Bitmap,
+    b: &Bitmap,
+    metric: Metric,
+) -> Result<Correspondences, MorphError> {
+    let (w, h) = (a.width(), a.height());
+    if (w, h) != (b.width(), b.height()) {
+        return Err(MorphError::SizeMismatch {
+            a_width: w,
+            a_height: h,
+            b_width: b.width(),
+            b_height: b.height(),
+        });
+    }
+    let ink_a = a.as_slice();
+    let ink_b = b.as_slice();
+    if !ink_a.iter().any(|&p| p) {
+        return Err(MorphError::NoInkA);
+    }
+    if !ink_b.iter().any(|&p| p) {
+        return Err(MorphError::NoInkB);
+    }
+    let too_large = |_: DtError| MorphError::TooLarge {
+        width: w,
+        height: h,
+    };
+    // A's pixels look up B's feature transform and vice versa.
+    let ft_b = feature_transform_metric(b, metric).map_err(too_large)?;
+    let ft_a = feature_transform_metric(a, metric).map_err(too_large)?;
+
+    let n_a = ink_a.iter().filter(|&&p| p).count();
+    let n_b = ink_b.iter().filter(|&&p| p).count();
+    let mut pairs = Vec::with_capacity(n_a + n_b);
+    // Sides are below 2¹⁵ (the transform checked), so indices and
+    // coordinates fit in u32.
+    let xy = |i: usize| [(i % w) as u32, (i / w) as u32];
+    let push_from = |pairs: &mut Vec<[u32; 4]>, ink: &[bool], other: &FeatureTransform, a_first| {
+        for (i, _) in ink.iter().enumerate().filter(|(_, &p)| p) {
+            let [px, py] = xy(i);
+            let [qx, qy] = xy(other.nearest_index(i));
+            pairs.push(if a_first {
+                [px, py, qx, qy]
+            } else {
+                [qx, qy, px, py]
+            });
+        }
+    };
+    push_from(&mut pairs, ink_a, &ft_b, true);
+    push_from(&mut pairs, ink_b, &ft_a, false);
+    Ok(Correspondences {
+        width: w as u32,
+        height: h as u32,
+        metric,
+        from_a: n_a,
+        from_b: n_b,
+        pairs,
+    })
+}
+
+impl Correspondences {
+    /// Compact JSON:
+    /// `{"width":W,"height":H,"metric":"l2","from_a":N,"from_b":M,"pairs":[[ux,uy,vx,vy],...]}`
+    /// with the pairs in the order of [`pairs`](Self::pairs) (the first
+    /// `from_a` start at A's ink pixels, the rest end at B's). Cost: O(|L|),
+    /// about 20 bytes per pair.
+    pub fn to_json(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::with_capacity(96 + self.pairs.len() * 22);
+        // Writing to a String cannot fail, so the results are ignored.
+        let _ = write!(
+            s,
+            "{{\"width\":{},\"height\":{},\"metric\":\"{}\",\"from_a\":{},\"from_b\":{},\"pairs\":[",
+            self.width,
+            self.height,
+            self.metric.name(),
+            self.from_a,
+            self.from_b
+        );
+        for (n, [ux, uy, vx, vy]) in self.pairs.iter().enumerate() {
+            if n > 0 {
+                s.push(',');
+            }
+            let _ = write!(s, "[{ux},{uy},{vx},{vy}]");
+        }
+        s.push_str("]}");
+        s
+    }
+
+    /// Number of correspondences, `|A| + |B|`.
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Whether there are no correspondences (never, for a result of
+    /// [`correspondences`]).
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+}
+
+/// The morph parameter `t = i / k` of frame `i` of a `k`-step morph, checked:
+/// [`MorphError::NoSteps`] when `k == 0`, [`MorphError::FrameOutOfRange`]
+/// when `i > k`. `t` is exactly 0 at `i = 0` and exactly 1 at `i = k`.
+pub fn frame_t(i: usize, k: usize) -> Result<f32, MorphError> {
+    if k == 0 {
+        return Err(MorphError::NoSteps);
+    }
+    if i > k {
+        return Err(MorphError::FrameOutOfRange { i, k });
+    }
+    Ok(lenient_t(i, k))
+}
+
+/// `i / k` without errors, for the infallible frame functions: `i` past `k`
+/// is the last frame, and `k == 0` (no steps) is frame 0.
+fn lenient_t(i: usize, k: usize) -> f32 {
+    if k == 0 {
+        0.0
+    } else {
+        // In f64 so that huge i and k keep their ratio; exact at the ends.
+        (i.min(k) as f64 / k as f64) as f32
+    }
+}
+
+/// The points of frame `i` of `k`, `u + (i/k)(v − u)` for each pair, in pair
+/// order (pixel coordinates, `x` right, `y` down). Infallible: `i > k` gives
+/// the last frame and `k == 0` the first; use [`frame_t`] to have those
+/// reported as errors. Cost: O(1) per point, no allocation.
+pub fn frame_points(
+    c: &Correspondences,
+    i: usize,
+    k: usize,
+) -> impl Iterator<Item = [f32; 2]> + '_ {
+    frame_points_at(c, lenient_t(i, k))
+}
+
+/// The points of the morph at parameter `t` (0 = A, 1 = B), clamped to
+/// `0..=1`; NaN counts as 0. At `t = 0` and `t = 1` the points are exactly
+/// the integer pixels `u` and `v`. Cost: O(1) per point, no allocation.
+pub fn frame_points_at(c: &Correspondences, t: f32) -> impl Iterator<Item = [f32; 2]> + '_ {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    c.pairs.iter().map(move |&[ux, uy, vx, vy]| {
+        let lerp = |u: u32, v: u32| {
+            let (u, v) = (u as f32, v as f32);
+            // `u + t (v − u)`: exactly u at t = 0 and exactly v at t = 1
+            // (integers below 2²⁴ are exact in f32).
+            u + t * (v - u)
+        };
+        [lerp(ux, vx), lerp(uy, vy)]
+    })
+}
+
+/// Frame `i` of `k` as a bi-level image: each point rounded to the nearest
+/// pixel (halves away from zero) and inked. Frame 0 is exactly A and frame
+/// `k` exactly B. Infallible like [`frame_points`]. Cost: O(|L| + pixels).
+pub fn frame_bilevel(c: &Correspondences, i: usize, k: usize) -> Bitmap {
+    let mut out = Bitmap::new(c.width as usize, c.height as usize);
+    frame_bilevel_into(c, lenient_t(i, k), &mut out);
+    out
+}
+
+/// Draws the morph at parameter `t` (as in [`frame_points_at`]) into `out`,
+/// reusing its buffer: `out` is cleared first, and replaced by a new bitmap
+/// when its size is not the correspondences' size. Points outside the image
+/// (possible only in hand-built correspondences) are skipped.
+/// Cost: O(|L| + pixels), no allocation when `out` has the right size.
+pub fn frame_bilevel_into(c: &Correspondences, t: f32, out: &mut Bitmap) {
+    let (w, h) = (c.width as usize, c.height as usize);
+    if (out.width(), out.height()) != (w, h) {
+        *out = Bitmap::new(w, h);
+    } else {
+        out.as_mut_slice().fill(false);
+    }
+    let bits = out.as_mut_slice();
+    for [x, y] in frame_points_at(c, t) {
+        let (x, y) = (x.round(), y.round());
+        if x >= 0.0 && y >= 0.0 && (x as usize) < w && (y as usize) < h {
+            bits[y as usize * w + x as usize] = true;
+        }
+    }
+}
+
+/// Frame `i` of `k` as ink coverage (0 = paper, 1 = full ink): each point is
+/// splatted bilinearly onto its four surrounding pixels, coverage adds up and
+/// saturates at 1. A point on a pixel gives that pixel exactly 1, so frame 0
+/// is exactly A's indicator and frame `k` exactly B's. Infallible like
+/// [`frame_points`]. Cost: O(|L| + pixels).
+pub fn frame_grey(c: &Correspondences, i: usize, k: usize) -> GrayF {
+    let mut out = GrayF::new(c.width as usize, c.height as usize);
+    frame_grey_into(c, lenient_t(i, k), &mut out);
+    out
+}
+
+/// Draws the morph at parameter `t` (as in [`frame_points_at`]) as ink
+/// coverage into `out`, reusing its buffer like [`frame_bilevel_into`].
+/// Weight that falls outside the image is dropped.
+/// Cost: O(|L| + pixels), no allocation when `out` has the right size.
+pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
+    let (w, h) = (c.width as usize, c.height as usize);
+    if (out.width(), out.height()) != (w, h) {
+        *out = GrayF::new(w, h);
+    } else {
+        out.as_mut_slice().fill(0.0);
+    }
+    let data = out.as_mut_slice();
+    let mut add = |x: f32, y: f32, weight: f32| {
+        // Zero weights are skipped so that a point on a pixel touches no
+        // neighbour (and never a neighbour past the border).
+        if weight > 0.0 && x >= 0.0 && y >= 0.0 && (x as usize) < w && (y as usize) < h {
+            data[y as usize * w + x as usize] += weight;
+        }
+    };
+    for [x, y] in frame_points_at(c, t) {
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        add(x0, y0, (1.0 - fx) * (1.0 - fy));
+        add(x0 + 1.0, y0, fx * (1.0 - fy));
+        add(x0, y0 + 1.0, (1.0 - fx) * fy);
+        add(x0 + 1.0, y0 + 1.0, fx * fy);
+    }
+    // Saturate once at the end: the sum of non-negative weights is the same
+    // in any order up to rounding, and the clamp makes overlaps exactly 1.
+    for v in data.iter_mut() {
+        *v = v.min(1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn random_bitmap(w: usize, h: usize, seed: u64, density: f64) -> Bitmap {
+        let mut s = seed | 1;
+        let mut b = Bitmap::from_fn(w, h, |_, _| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 10_000) as f64 / 10_000.0 < density
+        });
+        if b.count_ink() == 0 {
+            b.set(w / 2, h / 2, true);
+        }
+        b
+    }
+
+    fn ring(w: usize, h: usize, cx: f64, cy: f64, r: f64) -> Bitmap {
+        Bitmap::from_fn(w, h, |x, y| {
+            let d = ((x as f64 - cx).powi(2) + (y as f64 - cy).powi(2)).sqrt();
+            (d - r).abs() < 0.75
+        })
+    }
+
+    fn brute_nearest(fg: &Bitmap, metric: Metric, x: u32, y: u32) -> u32 {
+        fg.ink_pixels()
+            .map(|(px, py)| metric.raw(px.abs_diff(x as usize), py.abs_diff(y as usize)))
+            .min()
+            .unwrap()
+    }
+
+    fn check_morph(a: &Bitmap, b: &Bitmap, metric: Metric, k: usize) {
+        let c = correspondences(a, b, metric).unwrap();
+        assert_eq!(c.pairs.len(), a.count_ink() + b.count_ink());
+        assert_eq!((c.from_a, c.from_b), (a.count_ink(), b.count_ink()));
+        assert_eq!(c.len(), c.from_a + c.from_b);
+        // The A pairs start at A's pixels in row-major order, the B pairs end
+        // at B's, and each partner is a nearest pixel of the other drawing.
+        for (p, (x, y)) in c.pairs[..c.from_a].iter().zip(a.ink_pixels()) {
+            assert_eq!([p[0], p[1]], [x as u32, y as u32]);
+            assert!(b.get(p[2] as usize, p[3] as usize));
+            let d = metric.raw(p[0].abs_diff(p[2]) as usize, p[1].abs_diff(p[3]) as usize);
+            assert_eq!(d, brute_nearest(b, metric, p[0], p[1]));
+        }
+        for (p, (x, y)) in c.pairs[c.from_a..].iter().zip(b.ink_pixels()) {
+            assert_eq!([p[2], p[3]], [x as u32, y as u32]);
+            assert!(a.get(p[0] as usize, p[1] as usize));
+            let d = metric.raw(p[0].abs_diff(p[2]) as usize, p[1].abs_diff(p[3]) as usize);
+            assert_eq!(d, brute_nearest(a, metric, p[2], p[3]));
+        }
+        assert_eq!(&frame_bilevel(&c, 0, k), a);
+        assert_eq!(&frame_bilevel(&c, k, k), b);
+        let indicator = |bm: &Bitmap| {
+            GrayF::from_fn(bm.width(), bm.height(), |x, y| {
+                if bm.get(x, y) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+        };
+        assert_eq!(frame_grey(&c, 0, k), indicator(a));
+        assert_eq!(frame_grey(&c, k, k), indicator(b));
+        for i in 0..=k {
+            let g = frame_grey(&c, i, k);
+            assert!(g.as_slice().iter().all(|&v| (0.0..=1.0).contains(&v)));
+            let bm = frame_bilevel(&c, i, k);
+            assert!(bm.count_ink() >= 1 && bm.count_ink() <= c.len());
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn ends_are_exact_on_random_images(
+            w in 1usize..16, h in 1usize..16, seed in any::<u64>(),
+            da in 0.01f64..0.5, db in 0.01f64..0.5, k in 1usize..6, m in 0usize..3,
+        ) {
+            let a = random_bitmap(w, h, seed, da);
+            let b = random_bitmap(w, h, seed.rotate_left(17) ^ 0x9e37_79b9_7f4a_7c15, db);
+            check_morph(&a, &b, Metric::ALL[m], k);
+        }
+    }
+
+    #[test]
+    fn circle_to_shifted_larger_circle() {
+        let a = ring(64, 48, 20.0, 24.0, 8.0);
+        let b = ring(64, 48, 40.0, 22.0, 15.0);
+        for metric in Metric::ALL {
+            check_morph(&a, &b, metric, 8);
+        }
+        // Halfway, the A pairs have moved about halfway to B: every point's
+        // distance from its start is half its pair's length.
+        let c = correspondences(&a, &b, Metric::L2).unwrap();
+        for (p, q) in frame_points(&c, 4, 8).zip(&c.pairs) {
+            let mid = [(q[0] + q[2]) as f32 / 2.0, (q[1] + q[3]) as f32 / 2.0];
+            assert!((p[0] - mid[0]).abs() < 1e-4 && (p[1] - mid[1]).abs() < 1e-4);
+        }
+        // The halfway drawing lies between the two centres.
+        let half = frame_bilevel(&c, 4, 8);
+        let (sx, n) = half
+            .ink_pixels()
+            .fold((0usize, 0usize), |(s, n), (x, _)| (s + x, n + 1));
+        let mean_x = sx as f64 / n as f64;
+        assert!(mean_x > 22.0 && mean_x < 38.0, "mean x {mean_x}");
+    }
+
+    #[test]
+    fn single_pixels_travel_in_a_straight_line() {
+        let mut a = Bitmap::new(11, 3);
+        a.set(0, 1, true);
+        let mut b = Bitmap::new(11, 3);
+        b.set(10, 1, true);
+        let c = correspondences(&a, &b, Metric::L2).unwrap();
+        assert_eq!(c.pairs, vec![[0, 1, 10, 1], [0, 1, 10, 1]]);
+        for i in 0..=10 {
+            let f = frame_bilevel(&c, i, 10);
+            assert_eq!(f.ink_pixels().collect::<Vec<_>>(), vec![(i, 1)]);
+        }
+        // A point a quarter of the way between pixels splits its ink 3:1;
+        // the two coincident pairs add up, and the overlap saturates.
+        let g = frame_grey(&c, 1, 40);
+        assert_eq!(g.get(0, 1), 1.0);
+        assert!((g.get(1, 1) - 0.5).abs() < 1e-6, "{}", g.get(1, 1));
+        assert_eq!(g.get(0, 0), 0.0);
+    }
+
+    #[test]
+    fn json_round_trips() {
+        let a = ring(30, 20, 10.0, 10.0, 4.0);
+        let b = ring(30, 20, 18.0, 9.0, 6.0);
+        let c = correspondences(&a, &b, Metric::Linf).unwrap();
+        let json = c.to_json();
+        assert!(!json.contains(' ') && !json.contains('\n'));
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(v["width"], 30);
+        assert_eq!(v["height"], 20);
+        assert_eq!(v["metric"], "linf");
+        assert_eq!(v["from_a"].as_u64().unwrap() as usize, a.count_ink());
+        assert_eq!(v["from_b"].as_u64().unwrap() as usize, b.count_ink());
+        let pairs = v["pairs"].as_array().unwrap();
+        assert_eq!(pairs.len(), a.count_ink() + b.count_ink());
+        for (p, q) in pairs.iter().zip(&c.pairs) {
+            let p: Vec<u32> = p
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_u64().unwrap() as u32)
+                .collect();
+            assert_eq!(p.as_slice(), q.as_slice());
+        }
+    }
+
+    #[test]
+    fn errors() {
+        let a = Bitmap::from_fn(4, 3, |x, y| x == y);
+        let b = Bitmap::from_fn(3, 4, |x, y| x == y);
+        let e = correspondences(&a, &b, Metric::L2).unwrap_err();
+        assert!(matches!(
+            e,
+            MorphError::SizeMismatch {
+                a_width: 4,
+                a_height: 3,
+                b_width: 3,
+                b_height: 4
+            }
+        ));
+        assert!(e.to_string().contains("4×3") && e.to_string().contains("3×4"));
+        let empty = Bitmap::new(4, 3);
+        assert!(matches!(
+            correspondences(&empty, &a, Metric::L1),
+            Err(MorphError::NoInkA)
+        ));
+        assert!(matches!(
+            correspondences(&a, &empty, Metric::L1),
+            Err(MorphError::NoInkB)
+        ));
+        assert!(matches!(
+            correspondences(&empty, &empty, Metric::L1),
+            Err(MorphError::NoInkA)
+        ));
+        let none = Bitmap::new(0, 0);
+        assert!(matches!(
+            correspondences(&none, &none, Metric::L2),
+            Err(MorphError::NoInkA)
+        ));
+        let big = Bitmap::from_fn(1 << 15, 1, |x, _| x == 0);
+        assert!(matches!(
+            correspondences(&big, &big, Metric::L2),
+            Err(MorphError::TooLarge { .. })
+        ));
+
+        assert!(matches!(frame_t(0, 0), Err(MorphError::NoSteps)));
+        assert!(matches!(
+            frame_t(5, 4),
+            Err(MorphError::FrameOutOfRange { i: 5, k: 4 })
+        ));
+        assert_eq!(frame_t(0, 4).unwrap(), 0.0);
+        assert_eq!(frame_t(4, 4).unwrap(), 1.0);
+        assert_eq!(frame_t(1, 4).unwrap(), 0.25);
+    }
+
+    #[test]
+    fn degenerate_frame_requests_do_not_panic() {
+        let a = Bitmap::from_fn(5, 5, |x, y| x == y);
+        let b = Bitmap::from_fn(5, 5, |x, y| x + y == 4);
+        let c = correspondences(&a, &b, Metric::L2).unwrap();
+        assert_eq!(frame_bilevel(&c, 0, 0), a);
+        assert_eq!(frame_bilevel(&c, 9, 3), b);
+        // Hand-built correspondences that point outside the image.
+        let bad = Correspondences {
+            width: 2,
+            height: 2,
+            metric: Metric::L2,
+            from_a: 1,
+            from_b: 0,
+            pairs: vec![[0, 0, 9, 9], [u32::MAX, 1, 1, u32::MAX]],
+        };
+        for i in 0..=4 {
+            let _ = frame_bilevel(&bad, i, 4);
+            let _ = frame_grey(&bad, i, 4);
+        }
+        let mut g = GrayF::new(1, 1);
+        frame_grey_into(&c, f32::NAN, &mut g);
+        assert_eq!((g.width(), g.height()), (5, 5));
+        let mut bm = Bitmap::new(0, 0);
+        frame_bilevel_into(&c, 7.0, &mut bm);
+        assert_eq!(bm, b);
+    }
+
+    #[test]
+    fn deterministic() {
+        let a = random_bitmap(40, 30, 7, 0.05);
+        let b = random_bitmap(40, 30, 8, 0.05);
+        for metric in Metric::ALL {
+            let c1 = correspondences(&a, &b, metric).unwrap();
+            let c2 = correspondences(&a.clone(), &b.clone(), metric).unwrap();
+            assert_eq!(c1, c2);
+            assert_eq!(c1.to_json(), c2.to_json());
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! The styled scene as an SVG document: `viewBox` in photo pixels, the base
+//! layer, then one group per window whose strokes carry `data-window` and
+//! `data-length` for zoom-dependent level of detail in a viewer.
+
+use svg::node::element::{Group, Path, Rectangle};
+use svg::Document;
+
+use super::drawing::{hex, path_data, push_num, Drawing, Item, LineCap, LineJoin, Paint};
+use super::raster::View;
+
+fn num(v: f32) -> String {
+    let mut s = String::new();
+    push_num(&mut s, v);
+    s
+}
+
+fn cap_name(c: LineCap) -> &'static str {
+    match c {
+        LineCap::Butt => "butt",
+        LineCap::Round => "round",
+        LineCap::Square => "square",
+    }
+}
+
+fn join_name(j: LineJoin) -> &'static str {
+    match j {
+        LineJoin::Miter => "miter",
+        LineJoin::Round => "round",
+        LineJoin::Bevel => "bevel",
+    }
+}
+
+/// One `<path>` for an item, with only the attributes that differ from SVG's
+/// defaults.
+pub fn item_path(item: &Item) -> Path {
+    let mut p = Path::new().set("d", path_data(&item.paths));
+    match item.paint {
+        Paint::Fill { even_odd } => {
+            p = p.set("fill", hex(item.color));
+            if even_odd {
+                p = p.set("fill-rule", "evenodd");
+            }
+        }
+        Paint::Stroke { width, cap, join } => {
+            p = p
+                .set("fill", "none")
+                .set("stroke", hex(item.color))
+                .set("stroke-width", num(width));
+            if cap != LineCap::Butt {
+                p = p.set("stroke-linecap", cap_name(cap));
+            }
+            if join != LineJoin::Miter {
+                p = p.set("stroke-linejoin", join_name(join));
+            }
+        }
+    }
+    if item.opacity < 1.0 {
+        p = p.set("opacity", num(item.opacity.max(0.0)));
+    }
+    if let Some(w) = item.window {
+        p = p.set("data-window", w.as_str());
+    }
+    if let Some(l) = item.length {
+        p = p.set("data-length", num(l));
+    }
+    p
+}
+
+/// The SVG document of a drawing's `view`, as text: the `viewBox` is the
+/// view's region in photo pixels and `width`/`height` its output size.
+/// Cost: linear in the segments.
+pub fn to_svg(drawing: &Drawing, view: View) -> String {
+    let (ow, oh) = view.output_size();
+    let mut vb = String::new();
+    for (i, v) in [view.x, view.y, view.w, view.h].into_iter().enumerate() {
+        if i > 0 {
+            vb.push(' ');
+        }
+        push_num(&mut vb, v);
+    }
+    let mut doc = Document::new()
+        .set("viewBox", vb)
+        .set("width", ow)
+        .set("height", oh)
+        .add(
+            Rectangle::new()
+                .set("width", drawing.width)
+                .set("height", drawing.height)
+                .set("fill", hex(drawing.paper)),
+        );
+    for layer in &drawing.layers {
+        if layer.items.is_empty() {
+            continue;
+        }
+        let mut g = Group::new().set("id", layer.id.as_str());
+        for item in &layer.items {
+            if !item.paths.is_empty() {
+                g = g.add(item_path(item));
+            }
+        }
+        doc = doc.add(g);
+    }
+    doc.to_string()
+}

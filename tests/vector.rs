@@ -1,0 +1,297 @@
+//! The vector portrait: the SVG parses back (usvg), renders (resvg) to what
+//! our tiny-skia renderer draws, and carries what viewers need; the traced
+//! two-tone fill matches the bitmap.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use linemorph::lines::fit::FitParams;
+use linemorph::lines::outline::remove_small_regions;
+use linemorph::lines::FlRec;
+use linemorph::photo::{decode, DecodeLimits};
+use linemorph::raster::luma::luma;
+use linemorph::raster::otsu::{histogram, otsu_threshold, two_tone};
+use linemorph::render::paint::render_drawing;
+use linemorph::render::styling::style_scene;
+use linemorph::render::View;
+use linemorph::scene::build_scene;
+use linemorph::style::builtin;
+
+const SAMPLES: [&str; 6] = [
+    "astronaut.png",
+    "freckles.jpg",
+    "grace_hopper.jpg",
+    "woman_crying.png",
+    "woman_sad.png",
+    "woman_smile.png",
+];
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("linemorph-vec-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(args: &[&std::ffi::OsStr]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Writes expected | difference | actual beside the test's outputs, so a
+/// failure can be looked at.
+fn write_diff(dir: &Path, a: &[u8], b: &[u8], w: u32, h: u32) -> PathBuf {
+    let mut img = image::RgbImage::new(3 * w, h);
+    for y in 0..h {
+        for x in 0..w {
+            let i = ((y * w + x) * 4) as usize;
+            let pa = image::Rgb([a[i], a[i + 1], a[i + 2]]);
+            let pb = image::Rgb([b[i], b[i + 1], b[i + 2]]);
+            let d = (0..3).map(|c| a[i + c].abs_diff(b[i + c])).max().unwrap();
+            img.put_pixel(x, y, pa);
+            img.put_pixel(x + w, y, image::Rgb([d, d, d]));
+            img.put_pixel(x + 2 * w, y, pb);
+        }
+    }
+    let p = dir.join("diff.png");
+    img.save(&p).unwrap();
+    p
+}
+
+#[test]
+fn svg_and_raster_renderers_agree() {
+    let dir = scratch("agree");
+    for photo in ["grace_hopper.jpg", "woman_smile.png", "freckles.jpg"] {
+        for style in ["line-drawing", "pen-and-ink", "two-tone"] {
+            let svg_path = dir.join("p.svg");
+            let png_path = dir.join("p.png");
+            for out in [&svg_path, &png_path] {
+                run(&[
+                    "portrait".as_ref(),
+                    sample(photo).as_os_str(),
+                    "--style".as_ref(),
+                    style.as_ref(),
+                    "-o".as_ref(),
+                    out.as_os_str(),
+                ]);
+            }
+            let text = std::fs::read_to_string(&svg_path).unwrap();
+            let tree =
+                usvg::Tree::from_str(&text, &usvg::Options::default()).expect("our SVG parses");
+            let ours = image::open(&png_path).unwrap().to_rgba8();
+            let (w, h) = ours.dimensions();
+            let size = tree.size();
+            assert_eq!(
+                (size.width().round() as u32, size.height().round() as u32),
+                (w, h)
+            );
+            let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h).unwrap();
+            resvg::render(
+                &tree,
+                resvg::tiny_skia::Transform::default(),
+                &mut pixmap.as_mut(),
+            );
+            let theirs = pixmap.data();
+            let total = (w * h) as usize;
+            let close = ours
+                .as_raw()
+                .chunks_exact(4)
+                .zip(theirs.chunks_exact(4))
+                .filter(|(a, b)| (0..3).all(|c| a[c].abs_diff(b[c]) <= 24))
+                .count();
+            let frac = close as f64 / total as f64;
+            if frac < 0.99 {
+                let p = write_diff(&dir, ours.as_raw(), theirs, w, h);
+                panic!(
+                    "{photo} {style}: only {:.3} of pixels agree; see {}",
+                    frac,
+                    p.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn svg_has_windows_lengths_and_short_numbers() {
+    let dir = scratch("svg");
+    let out = dir.join("p.svg");
+    run(&[
+        "portrait".as_ref(),
+        sample("grace_hopper.jpg").as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("viewBox=\"0 0 512 600\""));
+    for id in ["base", "LE", "RE", "LC", "RC", "FH"] {
+        assert!(text.contains(&format!("<g id=\"{id}\"")), "group {id}");
+    }
+    let strokes = text.matches("data-length=").count();
+    assert!(strokes >= 10, "{strokes} detail strokes");
+    assert_eq!(strokes, text.matches("data-length=").count());
+    // Every number has at most two decimals.
+    let mut in_num = false;
+    let mut decimals = 0;
+    let mut seen_dot = false;
+    for ch in text.chars() {
+        if ch.is_ascii_digit() {
+            if seen_dot {
+                decimals += 1;
+                assert!(decimals <= 2, "a number with more than two decimals");
+            }
+            in_num = true;
+        } else if ch == '.' && in_num {
+            seen_dot = true;
+            decimals = 0;
+        } else {
+            in_num = false;
+            seen_dot = false;
+        }
+    }
+    // The strokes' lengths match the record's lines.
+    let rec_path = dir.join("rec.json");
+    run(&[
+        "portrait".as_ref(),
+        sample("grace_hopper.jpg").as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--flrec".as_ref(),
+        rec_path.as_os_str(),
+    ]);
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rec_path).unwrap()).unwrap();
+    assert_eq!(rec["lines"].as_array().unwrap().len(), strokes);
+}
+
+#[test]
+fn traced_fill_agrees_with_the_two_tone_bitmap() {
+    let style = builtin("two-tone").unwrap();
+    let min_area = style.base.min_area as usize;
+    for name in SAMPLES {
+        let rgb = decode(
+            &std::fs::read(sample(name)).unwrap(),
+            DecodeLimits::default(),
+        )
+        .unwrap();
+        let y = luma(&rgb);
+        let tt = two_tone(&y, otsu_threshold(&histogram(&y, None)));
+        let (w, h) = (tt.width() as u32, tt.height() as u32);
+        let empty = FlRec {
+            width: w,
+            height: h,
+            scale: 2.0,
+            windows: vec![],
+            lines: vec![],
+            dots: vec![],
+        };
+        let scene = build_scene(&tt, &empty, min_area, &FitParams::default());
+        let drawing = style_scene(&scene, &style);
+        let pixmap = render_drawing(&drawing, View::whole(w, h)).unwrap();
+        let reference = remove_small_regions(&tt, min_area);
+        let agree = pixmap
+            .data()
+            .chunks_exact(4)
+            .zip(reference.as_slice())
+            .filter(|(p, &ink)| (p[0] < 128) == ink)
+            .count();
+        let frac = agree as f64 / (w * h) as f64;
+        assert!(
+            frac >= 0.98,
+            "{name}: traced fill agrees on {frac:.4} of pixels"
+        );
+        let against_raw = pixmap
+            .data()
+            .chunks_exact(4)
+            .zip(tt.as_slice())
+            .filter(|(p, &ink)| (p[0] < 128) == ink)
+            .count();
+        assert!(
+            against_raw as f64 / (w * h) as f64 >= 0.98,
+            "{name}: vs the unfiltered bitmap"
+        );
+    }
+}
+
+#[test]
+fn style_commands() {
+    let dir = scratch("style");
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "extends = \"pen-and-ink\"\n[detail]\nwidht = 2\ncolor = \"#12345\"\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(["style", "check"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(":3:") && err.contains("did you mean `width`"),
+        "{err}"
+    );
+    assert!(err.contains(":4:"), "{err}");
+    let good = dir.join("good.toml");
+    std::fs::write(
+        &good,
+        "name = \"thick\"\nextends = \"pen-and-ink\"\n[detail]\nwidth = 2.5\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(["style", "check"])
+        .arg(&good)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let list = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(["style", "list"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&list.stdout);
+    assert!(
+        text.contains("pen-and-ink") && text.contains("ok (thick)") && text.contains("2 error(s)"),
+        "{text}"
+    );
+    let sheet = dir.join("sheet.png");
+    run(&[
+        "style".as_ref(),
+        "preview".as_ref(),
+        good.as_os_str(),
+        sample("grace_hopper.jpg").as_os_str(),
+        "-o".as_ref(),
+        sheet.as_os_str(),
+    ]);
+    assert!(image::open(&sheet).unwrap().width() > 400);
+    // A bad style given to portrait is one line, with the count of the rest.
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .arg("portrait")
+        .arg(sample("astronaut.png"))
+        .arg("--style")
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.join("x.svg"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("and 1 more"), "{err}");
+    assert!(!dir.join("x.svg").exists());
+}
