@@ -1,11 +1,13 @@
 //! Control-point-free morphs between two line drawings by the feature
 //! transform.
 //!
-//! The method: every ink pixel `a` of drawing A travels in a straight line to
-//! its nearest ink pixel `f(a)` of B, and every ink pixel `b` of B arrives
-//! from its nearest ink pixel `g(b)` of A, where "nearest" is the exact
-//! feature transform ([`crate::raster::dt`]) under a chosen [`Metric`]. The
-//! correspondence set is
+//! The method of "NPAR by Example: line drawing facial animation from
+//! photographs" (the paper this crate follows): every ink pixel `a` of
+//! drawing A travels in a straight line to its nearest ink pixel `f(a)` of
+//! B, and every ink pixel `b` of B arrives from its nearest ink pixel `g(b)`
+//! of A, where "nearest" is the exact feature transform
+//! ([`crate::raster::dt`]) under a chosen [`Metric`]. The correspondence set
+//! is
 //!
 //! `L = {(a, f(a)) | a ∈ A} ∪ {(g(b), b) | b ∈ B}`, so `|L| = |A| + |B|`,
 //!
@@ -13,7 +15,8 @@
 //! paper prints `u − v`, a sign slip: with it `S_k` would not be B.) Taking
 //! both directions is what makes the ends exact: the `u`s are all of A (each
 //! `g(b)` is itself in A) and the `v`s all of B, so `S_0 = A` and `S_k = B`
-//! as pixel sets, and no line of either drawing is lost in the middle.
+//! as pixel sets, and every ink pixel of both drawings takes part in every
+//! frame.
 //!
 //! Coordinates: pixel `(x, y)` is the point `(x, y)` of the integer grid, so
 //! rounding a point maps a pixel back to itself.
@@ -140,29 +143,21 @@ pub fn correspondences(
         width: w,
         height: h,
     };
-    // A's pixels look up B's feature transform and vice versa.
-    let ft_b = feature_transform_metric(b, metric).map_err(too_large)?;
-    let ft_a = feature_transform_metric(a, metric).map_err(too_large)?;
-
+    // The transform checks this too; checking first avoids allocating the
+    // pairs of an image it will refuse.
+    if w >= 1 << 15 || h >= 1 << 15 {
+        return Err(too_large(DtError::TooLarge(w.saturating_mul(h))));
+    }
     let n_a = ink_a.iter().filter(|&&p| p).count();
     let n_b = ink_b.iter().filter(|&&p| p).count();
     let mut pairs = Vec::with_capacity(n_a + n_b);
-    // Sides are below 2¹⁵ (the transform checked), so indices and
-    // coordinates fit in u32.
-    let xy = |i: usize| [(i % w) as u32, (i / w) as u32];
-    let push_from = |pairs: &mut Vec<[u32; 4]>, ink: &[bool], other: &FeatureTransform, a_first| {
-        for (i, _) in ink.iter().enumerate().filter(|(_, &p)| p) {
-            let [px, py] = xy(i);
-            let [qx, qy] = xy(other.nearest_index(i));
-            pairs.push(if a_first {
-                [px, py, qx, qy]
-            } else {
-                [qx, qy, px, py]
-            });
-        }
-    };
-    push_from(&mut pairs, ink_a, &ft_b, true);
-    push_from(&mut pairs, ink_b, &ft_a, false);
+    // A's pixels look up B's feature transform, then B's pixels A's. The
+    // second transform reuses the first's memory: fresh memory costs a page
+    // fault per 4 KiB, a sizeable share of the time at a megapixel.
+    let mut ft = feature_transform_metric(b, metric).map_err(too_large)?;
+    push_pairs(&mut pairs, a, &ft, true);
+    ft.recompute(a, metric).map_err(too_large)?;
+    push_pairs(&mut pairs, b, &ft, false);
     Ok(Correspondences {
         width: w as u32,
         height: h as u32,
@@ -171,6 +166,30 @@ pub fn correspondences(
         from_b: n_b,
         pairs,
     })
+}
+
+/// Appends one pair per ink pixel of `ink` (row-major) with its nearest
+/// foreground pixel in `other`: `[ink, other]` when `ink_first`, else
+/// `[other, ink]`. Sides are below 2¹⁵ (the transform checked), so
+/// coordinates fit in u32; the one division per pair is in u32, which is
+/// several times faster than in usize.
+fn push_pairs(pairs: &mut Vec<[u32; 4]>, ink: &Bitmap, other: &FeatureTransform, ink_first: bool) {
+    let w = ink.width();
+    if w == 0 {
+        return;
+    }
+    let w32 = w as u32;
+    for (y, row) in ink.as_slice().chunks_exact(w).enumerate() {
+        for (x, _) in row.iter().enumerate().filter(|(_, &p)| p) {
+            let j = other.nearest_index(y * w + x) as u32;
+            let (px, py, qx, qy) = (x as u32, y as u32, j % w32, j / w32);
+            pairs.push(if ink_first {
+                [px, py, qx, qy]
+            } else {
+                [qx, qy, px, py]
+            });
+        }
+    }
 }
 
 impl Correspondences {

@@ -49,8 +49,8 @@ pub enum RegionMotion {
 
 /// A jump between the targets of consecutive samples larger than this many
 /// pixels, or than this many times their spacing, splits a stroke.
-const JUMP_PX: f32 = 3.0;
-const JUMP_RATIO: f32 = 4.0;
+const JUMP_PX: f32 = 1.5;
+const JUMP_RATIO: f32 = 3.0;
 
 /// The ink raster of a scene: every sample of its strokes, region
 /// boundaries and dots, as the pixel that contains it.

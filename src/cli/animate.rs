@@ -94,6 +94,9 @@ pub struct AnimateArgs {
     /// Cross-fade: A's strokes fade out while B's fade in.
     #[arg(long)]
     crossfade: bool,
+    /// Keep B as it is, even when its face box is not where A's is.
+    #[arg(long)]
+    no_align: bool,
     /// Also write the pixel correspondences as JSON.
     #[arg(long, value_name = "PAIRS.json")]
     correspondences: Option<PathBuf>,
@@ -318,14 +321,25 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
         face: None,
         regions: None,
     })?;
-    let pb = aligned(
-        &pa,
-        load(&PhotoArgs {
-            photo: a.b.clone(),
-            face: None,
-            regions: None,
-        })?,
-    );
+    let pb = load(&PhotoArgs {
+        photo: a.b.clone(),
+        face: None,
+        regions: None,
+    })?;
+    let pb = if a.no_align {
+        if pb.rgb.dimensions() != pa.rgb.dimensions() {
+            return Err(CliError::usage(format!(
+                "with --no-align both photos must have the same size; A is {}×{}, B is {}×{}",
+                pa.rgb.width(),
+                pa.rgb.height(),
+                pb.rgb.width(),
+                pb.rgb.height()
+            )));
+        }
+        pb
+    } else {
+        aligned(&pa, pb)
+    };
     let (w, h) = pa.rgb.dimensions();
     let metric = match a.metric {
         MetricArg::L2 => Metric::L2,

@@ -22,7 +22,7 @@ pub fn is_aligned(a_size: (u32, u32), a_face: Rect, b_size: (u32, u32), b_face: 
 /// Photo B resampled (bilinear) into a `width × height` frame so that
 /// `b_face` lands on `a_face`: a uniform scale by the ratio of the face
 /// widths, then a translation of the face centres. Pixels that come from
-/// outside B are white. Returns the image and where B's face now is.
+/// outside B repeat B's nearest border pixel. Returns the image and where B's face now is.
 /// Cost: O(output pixels).
 pub fn align_to(
     b: &RgbImage,
@@ -44,12 +44,12 @@ pub fn align_to(
     let sample = |x: f32, y: f32, c: usize| -> f32 {
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
+        // Replicating the border, rather than padding with a colour, adds
+        // no edge of its own for the two-tone image to trace.
         let get = |xi: f32, yi: f32| {
-            if xi < 0.0 || yi < 0.0 || xi >= bw || yi >= bh {
-                255.0
-            } else {
-                b.get_pixel(xi as u32, yi as u32).0[c] as f32
-            }
+            let xi = xi.clamp(0.0, bw - 1.0) as u32;
+            let yi = yi.clamp(0.0, bh - 1.0) as u32;
+            b.get_pixel(xi, yi).0[c] as f32
         };
         let top = get(x0, y0) * (1.0 - fx) + get(x0 + 1.0, y0) * fx;
         let bot = get(x0, y0 + 1.0) * (1.0 - fx) + get(x0 + 1.0, y0 + 1.0) * fx;
@@ -99,7 +99,11 @@ mod tests {
         assert_eq!(face, af);
         assert_eq!(img.get_pixel(40, 30).0, [0, 0, 0]);
         assert_eq!(img.get_pixel(25, 30).0, [200, 200, 200]);
-        assert_eq!(img.get_pixel(1, 1).0, [255, 255, 255], "outside B is white");
+        assert_eq!(
+            img.get_pixel(1, 1).0,
+            [200, 200, 200],
+            "outside B repeats its border"
+        );
         assert!(is_aligned((80, 60), af, (80, 60), face));
         assert!(!is_aligned((80, 60), af, (40, 40), bf));
     }

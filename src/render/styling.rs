@@ -152,9 +152,29 @@ fn circle(c: Point, r: f32) -> SubPath {
 /// Hatch lines inside the regions (even-odd) at `angle` degrees, `spacing`
 /// pixels apart, as two-point sub-paths.
 fn hatch_lines(scene: &Scene, angle: f32, spacing: f32) -> Vec<SubPath> {
+    // lyon's hatcher unwraps its first edge, so it must get at least one:
+    // a polygon of non-zero area has edges in every direction.
+    let has_area = |pts: &[Point]| {
+        let a: f32 = (0..pts.len())
+            .map(|i| {
+                let (p, q) = (pts[i], pts[(i + 1) % pts.len()]);
+                p[0] * q[1] - q[0] * p[1]
+            })
+            .sum();
+        pts.len() >= 3 && a.is_finite() && a.abs() > 1e-3
+    };
+    let shapes: Vec<&[Point]> = scene
+        .regions
+        .iter()
+        .filter(|r| r.closed && has_area(&r.samples))
+        .map(|r| r.samples.as_slice())
+        .collect();
+    if shapes.is_empty() {
+        return Vec::new();
+    }
     let mut b = LyonPath::builder();
-    for r in scene.regions.iter().filter(|r| r.closed) {
-        let mut it = r.samples.iter();
+    for samples in shapes {
+        let mut it = samples.iter();
         let Some(&first) = it.next() else { continue };
         b.begin(point(first[0], first[1]));
         for &p in it {

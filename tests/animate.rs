@@ -1,0 +1,345 @@
+//! The morph on the bundled expression pair, through the real binary and
+//! the library: end frames equal the portraits, outputs decode, and the
+//! stroke mode keeps lines whole.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use linemorph::morph::{correspondences, frame_bilevel};
+use linemorph::raster::dt::Metric;
+use linemorph::raster::Bitmap;
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("linemorph-anim-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn linemorph(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    out
+}
+
+fn ok(args: &[&std::ffi::OsStr]) {
+    let out = linemorph(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn os(s: &str) -> &std::ffi::OsStr {
+    s.as_ref()
+}
+
+/// Renders SVG text with resvg at its own size.
+fn render_svg(text: &str) -> image::RgbaImage {
+    let tree = usvg::Tree::from_str(text, &usvg::Options::default()).expect("SVG parses");
+    let s = tree.size();
+    let (w, h) = (s.width().round() as u32, s.height().round() as u32);
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h).unwrap();
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::default(),
+        &mut pixmap.as_mut(),
+    );
+    image::RgbaImage::from_raw(w, h, pixmap.data().to_vec()).unwrap()
+}
+
+/// Ink (dark) pixels of an image.
+fn ink(img: &image::RgbaImage) -> Bitmap {
+    Bitmap::from_fn(img.width() as usize, img.height() as usize, |x, y| {
+        img.get_pixel(x as u32, y as u32).0[0] < 128
+    })
+}
+
+/// Fraction of pixels on which two images agree within a small tolerance.
+fn agreement(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let close = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).all(|c| p.0[c].abs_diff(q.0[c]) <= 48))
+        .count();
+    close as f64 / (a.width() * a.height()) as f64
+}
+
+/// The animated SVG at its last frame: every animated `d` and `opacity`
+/// replaced by its final value (what SMIL shows after `fill="freeze"`).
+fn last_frame(svg: &str) -> String {
+    let mut out = String::new();
+    let mut rest = svg;
+    // Each animated element is `<tag ... attr="X" ...><animate attributeName="attr" values="X;Y" .../>`.
+    while let Some(i) = rest.find("<animate ") {
+        let (before, after) = rest.split_at(i);
+        let end = after.find("/>").unwrap() + 2;
+        let anim = &after[..end];
+        let attr = between(anim, "attributeName=\"", "\"");
+        let values = between(anim, "values=\"", "\"");
+        let last = values.rsplit(';').next().unwrap();
+        // Rewrite the attribute on the element this animate belongs to: the
+        // nearest preceding start tag.
+        let tag_start = before.rfind('<').unwrap();
+        let (head, tag) = before.split_at(tag_start);
+        let key = format!("{attr}=\"");
+        let tag = match tag.find(&key) {
+            Some(k) => {
+                let v0 = k + key.len();
+                let v1 = v0 + tag[v0..].find('"').unwrap();
+                format!("{}{}{}", &tag[..v0], last, &tag[v1..])
+            }
+            None => tag.replacen('>', &format!(" {attr}=\"{last}\">"), 1),
+        };
+        out.push_str(head);
+        out.push_str(&tag);
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn between<'a>(s: &'a str, a: &str, b: &str) -> &'a str {
+    let i = s.find(a).unwrap() + a.len();
+    &s[i..i + s[i..].find(b).unwrap()]
+}
+
+#[test]
+fn animated_svg_starts_at_a_and_ends_at_b() {
+    let dir = scratch("svg");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    for style in ["line-drawing", "two-tone", "pen-and-ink"] {
+        let anim = dir.join("anim.svg");
+        let (sa, sb) = (dir.join("a.svg"), dir.join("b.svg"));
+        ok(&[
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("--no-align"),
+            os("--style"),
+            os(style),
+            os("-o"),
+            anim.as_os_str(),
+        ]);
+        ok(&[
+            os("portrait"),
+            a.as_os_str(),
+            os("--style"),
+            os(style),
+            os("-o"),
+            sa.as_os_str(),
+        ]);
+        ok(&[
+            os("portrait"),
+            b.as_os_str(),
+            os("--style"),
+            os(style),
+            os("-o"),
+            sb.as_os_str(),
+        ]);
+        let text = std::fs::read_to_string(&anim).unwrap();
+        assert!(text.contains("<animate") && text.contains("attributeName=\"d\""));
+        assert!(
+            text.contains("repeatCount=\"indefinite\"") && text.contains("dur=\"2s\""),
+            "k 60 at 30 fps"
+        );
+        let first = render_svg(&text);
+        let last = render_svg(&last_frame(&text));
+        let static_a = render_svg(&std::fs::read_to_string(&sa).unwrap());
+        let static_b = render_svg(&std::fs::read_to_string(&sb).unwrap());
+        let (fa, fb) = (agreement(&first, &static_a), agreement(&last, &static_b));
+        eprintln!("{style}: first frame vs A {fa:.4}, last frame vs B {fb:.4}");
+        assert!(fa >= 0.97, "{style}: first frame agrees with A on {fa:.4}");
+        assert!(fb >= 0.97, "{style}: last frame agrees with B on {fb:.4}");
+    }
+}
+
+#[test]
+fn gif_and_frames_have_the_right_count_and_timing() {
+    let dir = scratch("gif");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    for (repeat, frames) in [("loop", 11), ("pingpong", 20), ("once", 11)] {
+        let gif = dir.join("a.gif");
+        ok(&[
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("-k"),
+            os("10"),
+            os("--fps"),
+            os("25"),
+            os("--repeat"),
+            os(repeat),
+            os("-o"),
+            gif.as_os_str(),
+        ]);
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut dec = opts.read_info(std::fs::File::open(&gif).unwrap()).unwrap();
+        assert_eq!((dec.width(), dec.height()), (640, 360));
+        let mut n = 0;
+        while let Some(f) = dec.read_next_frame().unwrap() {
+            assert_eq!(f.delay, 4, "25 fps is 4 cs");
+            n += 1;
+        }
+        assert_eq!(n, frames, "{repeat}");
+        assert_eq!(dec.repeat() == gif::Repeat::Infinite, repeat != "once");
+    }
+    let folder = dir.join("frames/");
+    ok(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("-k"),
+        os("6"),
+        os("-o"),
+        folder.as_os_str(),
+    ]);
+    let mut names: Vec<String> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        (0..=6)
+            .map(|i| format!("frame_{i:03}.png"))
+            .collect::<Vec<_>>()
+    );
+    // The first frame is the static portrait of A.
+    let sa = dir.join("a.png");
+    ok(&[os("portrait"), a.as_os_str(), os("-o"), sa.as_os_str()]);
+    let f0 = image::open(folder.join("frame_000.png"))
+        .unwrap()
+        .to_rgba8();
+    let pa = image::open(&sa).unwrap().to_rgba8();
+    // B's strokes, collapsed onto A's ink, add a few marks of their own.
+    assert!(agreement(&f0, &pa) >= 0.97);
+}
+
+#[test]
+fn pixel_frames_start_at_a_and_end_at_b_and_strokes_stay_whole() {
+    let dir = scratch("pixels");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let (pa, pb) = (dir.join("a.png"), dir.join("b.png"));
+    ok(&[os("portrait"), a.as_os_str(), os("-o"), pa.as_os_str()]);
+    ok(&[os("portrait"), b.as_os_str(), os("-o"), pb.as_os_str()]);
+    let (ia, ib) = (
+        ink(&image::open(&pa).unwrap().to_rgba8()),
+        ink(&image::open(&pb).unwrap().to_rgba8()),
+    );
+    let k = 60;
+    let c = correspondences(&ia, &ib, Metric::L2).unwrap();
+    assert_eq!(c.pairs.len(), ia.count_ink() + ib.count_ink());
+    assert_eq!(frame_bilevel(&c, 0, k), ia, "S_0 is A");
+    assert_eq!(frame_bilevel(&c, k, k), ib, "S_k is B");
+    let pixel_mid = frame_bilevel(&c, k / 2, k).count_components8();
+
+    // The stroke mode at t = 0.5 keeps lines whole.
+    let folder = dir.join("strokes/");
+    ok(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("--no-align"),
+        os("-k"),
+        os("2"),
+        os("-o"),
+        folder.as_os_str(),
+    ]);
+    let comps =
+        |name: &str| ink(&image::open(folder.join(name)).unwrap().to_rgba8()).count_components8();
+    let (c0, c1, c2) = (
+        comps("frame_000.png"),
+        comps("frame_001.png"),
+        comps("frame_002.png"),
+    );
+    let ends = (ia.count_components8() + ib.count_components8()) as f64 / 2.0;
+    eprintln!(
+        "components: A {}, B {}, pixel-mode middle {pixel_mid} ({:.2}× the ends), stroke-mode frames {c0} {c1} {c2} (middle {:.2}× the ends)",
+        ia.count_components8(),
+        ib.count_components8(),
+        pixel_mid as f64 / ends,
+        c1 as f64 / ends
+    );
+    // DESIGN.md's aim: in-betweens with at most 1.5× the end frames' components.
+    assert!(
+        (c1 as f64) <= 1.5 * ends,
+        "stroke-mode middle frame has {c1} components, ends {ends}"
+    );
+
+    // The correspondences JSON and the pixel-mode GIF.
+    let json = dir.join("pairs.json");
+    let gif = dir.join("p.gif");
+    ok(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("--mode"),
+        os("pixels"),
+        os("-k"),
+        os("4"),
+        os("--correspondences"),
+        json.as_os_str(),
+        os("-o"),
+        gif.as_os_str(),
+    ]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let (na, nb) = (
+        v["from_a"].as_u64().unwrap() as usize,
+        v["from_b"].as_u64().unwrap() as usize,
+    );
+    assert_eq!(v["pairs"].as_array().unwrap().len(), na + nb);
+    assert_eq!(v["metric"], "l2");
+}
+
+#[test]
+fn bad_animation_requests_are_refused() {
+    let dir = scratch("bad");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let out = dir.join("x.gif");
+    for (extra, msg) in [
+        (vec!["-k", "0"], "-k must be"),
+        (vec!["-k", "1000000"], "-k must be"),
+        (vec!["--fps", "0"], "--fps must be"),
+    ] {
+        let mut args = vec![
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("-o"),
+            out.as_os_str(),
+        ];
+        args.extend(extra.iter().map(|s| os(s)));
+        let o = linemorph(&args);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(msg));
+        assert!(!out.exists());
+    }
+    let svg = dir.join("x.svg");
+    let o = linemorph(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("--mode"),
+        os("pixels"),
+        os("-o"),
+        svg.as_os_str(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!svg.exists());
+    // No temporary is left behind by the refused runs.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+}
