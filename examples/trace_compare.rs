@@ -137,7 +137,7 @@ fn main() {
         let mut ours = None;
         for _ in 0..RUNS {
             let t = Instant::now();
-            let scene = build_scene(&bitmap, &empty, min_area, &params);
+            let scene = build_scene(&bitmap, &empty, min_area, &params, false);
             let drawing = style_scene(&scene, &style);
             let svg = to_svg(&drawing, View::whole(w, h));
             best = best.min(t.elapsed());

@@ -235,6 +235,7 @@ pub fn portrait_drawing(
         &rec,
         style.base.min_area as usize,
         &params,
+        style.base.mode == crate::style::BaseMode::Outline,
     );
     let drawing = style_scene(&scene, style);
     (rec, drawing)

@@ -65,9 +65,17 @@ pub struct Scene {
 
 /// Fits every line of `rec` (already filtered by level of detail) into a
 /// stroke, and traces and fits the two-tone regions of at least `min_area`
-/// pixels. Cost: O(photo pixels) for tracing plus the fits, roughly linear
-/// in the number of samples.
-pub fn build_scene(two_tone: &Bitmap, rec: &FlRec, min_area: usize, params: &FitParams) -> Scene {
+/// pixels. With `open_at_border`, boundaries are cut where they run along
+/// the image border, so drawn as outlines they do not frame the picture;
+/// the pieces are open. Cost: O(photo pixels) for tracing plus the fits,
+/// roughly linear in the number of samples.
+pub fn build_scene(
+    two_tone: &Bitmap,
+    rec: &FlRec,
+    min_area: usize,
+    params: &FitParams,
+    open_at_border: bool,
+) -> Scene {
     let c = 0.5 / rec.scale.max(1e-3);
     let strokes = rec
         .lines
@@ -92,18 +100,38 @@ pub fn build_scene(two_tone: &Bitmap, rec: &FlRec, min_area: usize, params: &Fit
             at: [d.x + c, d.y + c],
         })
         .collect();
-    let regions = trace_outlines(two_tone, min_area)
-        .into_iter()
-        .map(|contour| {
-            let f = fit(&contour.points, true, params);
-            Region {
-                hole: contour.hole,
-                closed: true,
-                samples: contour.points,
-                fit: f,
+    let (w, h) = (two_tone.width() as f32, two_tone.height() as f32);
+    let on_border = |p: &Point| p[0] <= 0.0 || p[1] <= 0.0 || p[0] >= w || p[1] >= h;
+    let mut regions = Vec::new();
+    for contour in trace_outlines(two_tone, min_area) {
+        let pieces = if open_at_border {
+            border_cuts(&contour.points, on_border)
+        } else {
+            None
+        };
+        match pieces {
+            None => {
+                let f = fit(&contour.points, true, params);
+                regions.push(Region {
+                    hole: contour.hole,
+                    closed: true,
+                    samples: contour.points,
+                    fit: f,
+                });
             }
-        })
-        .collect();
+            Some(runs) => {
+                for samples in runs.into_iter().filter(|r| r.len() >= 2) {
+                    let f = fit(&samples, false, params);
+                    regions.push(Region {
+                        hole: contour.hole,
+                        closed: false,
+                        samples,
+                        fit: f,
+                    });
+                }
+            }
+        }
+    }
     Scene {
         width: rec.width,
         height: rec.height,
@@ -111,6 +139,35 @@ pub fn build_scene(two_tone: &Bitmap, rec: &FlRec, min_area: usize, params: &Fit
         strokes,
         dots,
     }
+}
+
+/// The runs of a closed polygon's vertices that are off the border, each
+/// with the border vertices on either side (so a piece reaches the edge);
+/// `None` when no vertex is on the border.
+fn border_cuts(points: &[Point], on_border: impl Fn(&Point) -> bool) -> Option<Vec<Vec<Point>>> {
+    let n = points.len();
+    let first = (0..n).find(|&i| on_border(&points[i]))?;
+    let mut runs = Vec::new();
+    let mut run: Vec<Point> = Vec::new();
+    for k in 1..=n {
+        let i = (first + k) % n;
+        let prev = (i + n - 1) % n;
+        if on_border(&points[i]) {
+            if !run.is_empty() {
+                run.push(points[i]);
+                runs.push(std::mem::take(&mut run));
+            }
+        } else {
+            if run.is_empty() {
+                run.push(points[prev]);
+            }
+            run.push(points[i]);
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    Some(runs)
 }
 
 /// The cubic segments of every region, one closed chain each.

@@ -198,7 +198,7 @@ fn traced_fill_agrees_with_the_two_tone_bitmap() {
             lines: vec![],
             dots: vec![],
         };
-        let scene = build_scene(&tt, &empty, min_area, &FitParams::default());
+        let scene = build_scene(&tt, &empty, min_area, &FitParams::default(), false);
         let drawing = style_scene(&scene, &style);
         let pixmap = render_drawing(&drawing, View::whole(w, h)).unwrap();
         let reference = remove_small_regions(&tt, min_area);

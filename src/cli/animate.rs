@@ -102,6 +102,27 @@ pub struct AnimateArgs {
     correspondences: Option<PathBuf>,
 }
 
+impl AnimateArgs {
+    /// The defaults of `linemorph animate A B -o OUTPUT`.
+    pub fn defaults(a: PathBuf, b: PathBuf, output: PathBuf) -> Self {
+        AnimateArgs {
+            a,
+            b,
+            output,
+            style: "line-drawing".into(),
+            k: 60,
+            fps: 30.0,
+            repeat: RepeatArg::Loop,
+            mode: Mode::Strokes,
+            shade: Shade::Grey,
+            metric: MetricArg::L2,
+            crossfade: false,
+            no_align: false,
+            correspondences: None,
+        }
+    }
+}
+
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
     Svg,
@@ -152,6 +173,7 @@ fn scene_of(photo: &LoadedPhoto, style: &Style) -> Scene {
         &rec,
         style.base.min_area as usize,
         &params,
+        style.base.mode == BaseMode::Outline,
     )
 }
 

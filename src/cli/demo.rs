@@ -13,9 +13,13 @@ use linemorph::render::svg::to_svg;
 use linemorph::render::{regions_overlay, View};
 use linemorph::style::{builtin, builtin_names};
 
+use super::animate::AnimateArgs;
 use super::input::{load, PhotoArgs};
 use super::output::{png_bytes, write_atomic};
 use super::CliError;
+
+/// The two photos of one face that the demo morphs.
+const MORPH_PAIR: (&str, &str) = ("woman_crying.png", "woman_smile.png");
 
 /// Arguments of `linemorph demo`.
 #[derive(Args, Debug)]
@@ -106,6 +110,24 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             start.elapsed().as_secs_f64(),
             a.out.display()
         );
+    }
+    // The bundled expression pair, morphed.
+    let (ma, mb) = (a.samples.join(MORPH_PAIR.0), a.samples.join(MORPH_PAIR.1));
+    if ma.exists() && mb.exists() {
+        for ext in ["svg", "gif"] {
+            let start = Instant::now();
+            let out = a.out.join(format!("morph.{ext}"));
+            super::animate::run(AnimateArgs::defaults(ma.clone(), mb.clone(), out.clone()))?;
+            let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+            println!(
+                "morph {} -> {}: {} ({} bytes, {:.2} s)",
+                MORPH_PAIR.0,
+                MORPH_PAIR.1,
+                out.display(),
+                size,
+                start.elapsed().as_secs_f64()
+            );
+        }
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ pub fn is_aligned(a_size: (u32, u32), a_face: Rect, b_size: (u32, u32), b_face: 
 /// Photo B resampled (bilinear) into a `width × height` frame so that
 /// `b_face` lands on `a_face`: a uniform scale by the ratio of the face
 /// widths, then a translation of the face centres. Pixels that come from
-/// outside B repeat B's nearest border pixel. Returns the image and where B's face now is.
+/// outside B mirror B at its border. Returns the image and where B's face now is.
 /// Cost: O(output pixels).
 pub fn align_to(
     b: &RgbImage,
@@ -44,13 +44,20 @@ pub fn align_to(
     let sample = |x: f32, y: f32, c: usize| -> f32 {
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
-        // Replicating the border, rather than padding with a colour, adds
-        // no edge of its own for the two-tone image to trace.
-        let get = |xi: f32, yi: f32| {
-            let xi = xi.clamp(0.0, bw - 1.0) as u32;
-            let yi = yi.clamp(0.0, bh - 1.0) as u32;
-            b.get_pixel(xi, yi).0[c] as f32
+        // Mirroring B at its border, rather than padding with a colour or
+        // repeating the last row, continues its lines and shading, so the
+        // two-tone image gets no straight edge or streak of its own there.
+        let reflect = |v: f32, n: f32| {
+            let v = if v < 0.0 {
+                -v - 1.0
+            } else if v >= n {
+                2.0 * n - v - 1.0
+            } else {
+                v
+            };
+            v.clamp(0.0, n - 1.0) as u32
         };
+        let get = |xi: f32, yi: f32| b.get_pixel(reflect(xi, bw), reflect(yi, bh)).0[c] as f32;
         let top = get(x0, y0) * (1.0 - fx) + get(x0 + 1.0, y0) * fx;
         let bot = get(x0, y0 + 1.0) * (1.0 - fx) + get(x0 + 1.0, y0 + 1.0) * fx;
         top * (1.0 - fy) + bot * fy
