@@ -113,6 +113,7 @@ fn svg_and_raster_renderers_agree() {
                 .filter(|(a, b)| (0..3).all(|c| a[c].abs_diff(b[c]) <= 24))
                 .count();
             let frac = close as f64 / total as f64;
+            eprintln!("{photo} {style}: resvg vs tiny-skia agree on {frac:.4} of pixels");
             if frac < 0.99 {
                 let p = write_diff(&dir, ours.as_raw(), theirs, w, h);
                 panic!(

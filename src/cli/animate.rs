@@ -14,6 +14,7 @@ use linemorph::raster::luma::luma;
 use linemorph::raster::{Bitmap, GrayF};
 use linemorph::render::drawing::Drawing;
 use linemorph::render::gif::{GifSink, Repeat};
+use linemorph::render::html::player_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use linemorph::render::styling::style_scene;
@@ -67,7 +68,7 @@ pub struct AnimateArgs {
     a: PathBuf,
     /// The second photo (expression B) of the same person.
     b: PathBuf,
-    /// Output: OUT.svg (animated SVG), OUT.gif, or a folder (name ending in / or existing) for PNG frames.
+    /// Output: OUT.svg (animated SVG), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Style: a built-in name or a style file.
@@ -128,6 +129,7 @@ enum Kind {
     Svg,
     Gif,
     Frames,
+    Html,
 }
 
 fn output_kind(path: &Path) -> Result<Kind, CliError> {
@@ -138,9 +140,10 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("svg") => Ok(Kind::Svg),
         Some("gif") => Ok(Kind::Gif),
+        Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg or .gif, or give a folder (ending in /) for PNG frames".into(),
+            "unknown output type; name it .svg, .gif or .html, or give a folder (ending in /) for PNG frames".into(),
         )),
     }
 }
@@ -328,7 +331,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             a.fps
         )));
     }
-    if kind == Kind::Svg && a.mode == Mode::Pixels {
+    if matches!(kind, Kind::Svg | Kind::Html) && a.mode == Mode::Pixels {
         return Err(CliError::usage(
             "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG".into(),
         ));
@@ -454,7 +457,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
     };
 
     match kind {
-        Kind::Svg => {
+        Kind::Svg | Kind::Html => {
             let styled: Vec<MorphPart> = parts
                 .iter()
                 .map(|(p, fade)| {
@@ -465,7 +468,32 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
                     )
                 })
                 .collect();
-            write_atomic(&a.output, animated_svg(&styled, timing).as_bytes())?;
+            let text = if kind == Kind::Svg {
+                animated_svg(&styled, timing)
+            } else {
+                // The player drives a ping-pong animation with its own clock
+                // and shows once, loop or ping-pong from it.
+                let svg = animated_svg(
+                    &styled,
+                    Timing {
+                        repeat: RepeatMode::PingPong,
+                        ..timing
+                    },
+                );
+                let repeat = match a.repeat {
+                    RepeatArg::Once => "once",
+                    RepeatArg::Loop => "loop",
+                    RepeatArg::Pingpong => "pingpong",
+                };
+                let name = |p: &Path| {
+                    p.file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default()
+                };
+                let title = format!("{} → {}", name(&a.a), name(&a.b));
+                player_html(&title, &svg, timing.seconds, repeat)
+            };
+            write_atomic(&a.output, text.as_bytes())?;
         }
         Kind::Gif => {
             let gw = u16::try_from(w)

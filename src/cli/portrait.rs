@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use linemorph::portrait::{analyze, portrait_drawing, style_lod};
+use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::svg::to_svg;
 use linemorph::render::{render_two_tone, View};
@@ -20,8 +21,8 @@ use super::CliError;
 pub struct PortraitArgs {
     #[command(flatten)]
     photo: PhotoArgs,
-    /// Output file: .svg (vector) or .png (raster).
-    #[arg(short, long, value_name = "OUT.svg|OUT.png")]
+    /// Output file: .svg (vector), .png (raster) or .html (a viewer with pan, zoom and level of detail).
+    #[arg(short, long, value_name = "OUT.svg|OUT.png|OUT.html")]
     output: PathBuf,
     /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
     #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
@@ -54,6 +55,7 @@ pub struct PortraitArgs {
 enum Kind {
     Svg,
     Png,
+    Html,
 }
 
 fn output_kind(path: &Path) -> Result<Kind, CliError> {
@@ -65,9 +67,10 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
     {
         Some("svg") => Ok(Kind::Svg),
         Some("png") => Ok(Kind::Png),
+        Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg or .png".into(),
+            "unknown output type; name it .svg, .png or .html".into(),
         )),
     }
 }
@@ -132,8 +135,24 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         lod.min_length = [f32::INFINITY; 5];
         lod.keep_dots = false;
     }
+    // The viewer does its own level of detail: it gets every stroke and the
+    // thresholds.
+    let thresholds = lod.min_length;
+    if kind == Kind::Html {
+        lod.min_length = [0.0; 5];
+        lod.zoom = 1.0;
+    }
     let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
     let bytes = match kind {
+        Kind::Html => {
+            let title = a
+                .photo
+                .photo
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            viewer_html(&title, &to_svg(&drawing, View::whole(w, h)), thresholds).into_bytes()
+        }
         Kind::Svg => to_svg(&drawing, view).into_bytes(),
         Kind::Png if a.no_details => png_bytes(&render_two_tone(&analysis.two_tone, view))?,
         Kind::Png => {
