@@ -9,7 +9,8 @@ const STYLE: &str = "body{margin:0;font:14px system-ui,sans-serif;background:#dd
 #bar{display:flex;flex-wrap:wrap;gap:.6em;align-items:center;padding:.5em;background:#f4f4f4;border-bottom:1px solid #bbb}\
 #view{display:flex;justify-content:center;padding:1em}\
 #view svg{max-width:100%;height:auto;max-height:85vh;background:#fff;box-shadow:0 0 6px #888;touch-action:none;cursor:grab}\
-#status,#time{color:#444}";
+#status,#time{color:#444}\
+#view svg path[stroke]{vector-effect:non-scaling-stroke}";
 
 /// Escapes text for an HTML text node or a double-quoted attribute.
 fn escape(s: &str) -> String {

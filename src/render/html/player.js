@@ -14,7 +14,8 @@
   function position(t) {
     switch (mode.value) {
       case "once": return Math.min(t, leg);
-      case "loop": return t % leg;
+      // The end of a leg shows B, not the start of the next leg.
+      case "loop": return t > 0 && t % leg === 0 ? leg : t % leg;
       default: return t % (2 * leg);
     }
   }
@@ -34,6 +35,9 @@
   document.getElementById("speed").oninput = (e) => { speed = parseFloat(e.target.value); document.getElementById("sval").textContent = `×${speed.toFixed(2)}`; };
   mode.onchange = () => { clock = 0; show(clock); };
   // For tests and scripts: show the frame at t ∈ [0, 1] (A at 0, B at 1).
-  window.linemorph = { seek(t) { playing = false; clock = t * leg; svg.setCurrentTime(clock); } };
+  window.linemorph = { seek(t) { playing = false; clock = t * leg; show(clock); document.getElementById("play").textContent = "play"; } };
+  // A link can open a paused frame: page.html#t=0.5 (0 is A, 1 is B).
+  const m = /t=([\d.]+)/.exec(location.hash);
+  if (m) window.linemorph.seek(Math.min(1, Math.max(0, +m[1])));
   requestAnimationFrame(tick);
 })();

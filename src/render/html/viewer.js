@@ -107,5 +107,7 @@
   };
   // For tests and scripts: zoom into a rectangle in photo pixels.
   window.linemorph = { zoomTo(x, y, w, h) { view = { x, y, w, h: w * H / W }; apply(); }, apply };
-  apply();
+  // A link can open a view: page.html#view=X,Y,W (photo pixels).
+  const m = /view=([-\d.]+),([-\d.]+),([\d.]+)/.exec(location.hash);
+  if (m) window.linemorph.zoomTo(+m[1], +m[2], +m[3]); else apply();
 })();

@@ -1,0 +1,363 @@
+//! The HTML viewer and the animated SVG in a real browser: headless
+//! Chromium, driven from its command line (`--dump-dom`, `--screenshot`),
+//! with no network and a fresh profile per run.
+//!
+//! These tests need Debian's `chromium` (`apt-get install chromium`; `.ci/run`
+//! installs it). Without it they fail and say so; they never pass silently.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn chromium() -> PathBuf {
+    let candidates = [
+        std::env::var("CHROMIUM").unwrap_or_default(),
+        "/usr/bin/chromium".into(),
+        "/usr/bin/chromium-browser".into(),
+    ];
+    for c in candidates.iter().filter(|c| !c.is_empty()) {
+        if Path::new(c).exists() {
+            return PathBuf::from(c);
+        }
+    }
+    panic!(
+        "the browser tests need Chromium: install Debian's package with `apt-get install chromium` \
+         (or set CHROMIUM to its path); `.ci/run` installs it"
+    );
+}
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("linemorph-browser-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn linemorph(args: &[&std::ffi::OsStr]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Runs headless Chromium on a URL with extra flags; returns stdout and
+/// stderr (where console messages are logged). Both go to files rather
+/// than pipes: Chromium's helper processes can outlive it holding a pipe
+/// open, and reading to its end would wait for them.
+fn browse(dir: &Path, url: &str, extra: &[String]) -> (String, String) {
+    let n = rand_suffix();
+    let profile = dir.join(format!("profile-{n}"));
+    let (out_path, err_path) = (
+        dir.join(format!("stdout-{n}.txt")),
+        dir.join(format!("stderr-{n}.txt")),
+    );
+    let status = Command::new(chromium())
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-quic",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(extra)
+        .arg(url)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap())
+        .status()
+        .expect("chromium runs");
+    assert!(status.success(), "chromium failed on {url}: {status}");
+    let _ = std::fs::remove_dir_all(&profile);
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_default();
+    (read(&out_path), read(&err_path))
+}
+
+fn rand_suffix() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    N.fetch_add(1, Ordering::Relaxed)
+}
+
+fn url(p: &Path) -> String {
+    format!("file://{}", p.display())
+}
+
+/// Console errors from Chromium's log (uncaught exceptions, console.error).
+fn console_errors(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| {
+            l.contains("CONSOLE")
+                && (l.contains("Uncaught") || l.contains("Error") || l.contains("error"))
+        })
+        .collect()
+}
+
+fn attr<'a>(text: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!("{name}=\"");
+    let i = text.find(&key)? + key.len();
+    Some(&text[i..i + text[i..].find('"')?])
+}
+
+#[test]
+fn viewer_shows_more_lines_when_zoomed() {
+    let dir = scratch("viewer");
+    let html = dir.join("portrait.html");
+    linemorph(&[
+        "portrait".as_ref(),
+        sample("grace_hopper.jpg").as_os_str(),
+        "-o".as_ref(),
+        html.as_os_str(),
+    ]);
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        !page.contains("src=\"http") && !page.contains("href=\"http"),
+        "no network resources"
+    );
+
+    // The count the page should show at zoom 1: strokes with data-length ≥ their window's threshold.
+    let thresholds: Vec<(String, f64)> = ["le", "re", "lc", "rc", "fh"]
+        .iter()
+        .map(|w| {
+            (
+                w.to_uppercase(),
+                attr(&page, &format!("data-lod-{w}"))
+                    .unwrap()
+                    .parse()
+                    .unwrap(),
+            )
+        })
+        .collect();
+    let mut expected = 0;
+    let mut rest = page.as_str();
+    while let Some(i) = rest.find("data-length=\"") {
+        let tag_start = rest[..i].rfind('<').unwrap();
+        let tag = &rest[tag_start..i + rest[i..].find('>').unwrap()];
+        let len: f64 = attr(tag, "data-length").unwrap().parse().unwrap();
+        let w = attr(tag, "data-window").unwrap();
+        let t = thresholds.iter().find(|(n, _)| n == w).unwrap().1;
+        if len >= t - 0.005 {
+            expected += 1;
+        }
+        rest = &rest[i + 13..];
+    }
+
+    let size = "--window-size=900,1000".to_string();
+    let budget = "--virtual-time-budget=2000".to_string();
+    let (dom, log) = browse(&dir, &url(&html), &[budget.clone(), "--dump-dom".into()]);
+    assert!(
+        console_errors(&log).is_empty(),
+        "console errors: {:?}",
+        console_errors(&log)
+    );
+    let visible: usize = attr(&dom, "data-visible")
+        .expect("the viewer ran")
+        .parse()
+        .unwrap();
+    assert_eq!(visible, expected, "visible strokes at zoom 1");
+
+    // ×4 into the LE window (from the regions JSON).
+    let regions = dir.join("r.json");
+    linemorph(&[
+        "regions".as_ref(),
+        sample("grace_hopper.jpg").as_os_str(),
+        "-o".as_ref(),
+        dir.join("r.png").as_os_str(),
+        "--json".as_ref(),
+        regions.as_os_str(),
+    ]);
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&regions).unwrap()).unwrap();
+    let le = &r["windows"][0];
+    let (x, y, w) = (
+        le["x"].as_f64().unwrap(),
+        le["y"].as_f64().unwrap(),
+        512.0 / 4.0,
+    );
+    let zoomed_url = format!("{}#view={x},{y},{w}", url(&html));
+    let (dom4, log4) = browse(&dir, &zoomed_url, &[budget.clone(), "--dump-dom".into()]);
+    assert!(
+        console_errors(&log4).is_empty(),
+        "{:?}",
+        console_errors(&log4)
+    );
+    let visible4: usize = attr(&dom4, "data-visible").unwrap().parse().unwrap();
+    let zoom: f64 = attr(&dom4, "data-zoom").unwrap().parse().unwrap();
+    assert!((zoom - 4.0).abs() < 1e-6, "zoom {zoom}");
+    assert!(
+        visible4 > visible,
+        "zoomed: {visible4} strokes, unzoomed: {visible}"
+    );
+
+    let (s1, s4) = (dir.join("zoom1.png"), dir.join("zoom4.png"));
+    browse(
+        &dir,
+        &url(&html),
+        &[
+            size.clone(),
+            budget.clone(),
+            format!("--screenshot={}", s1.display()),
+        ],
+    );
+    browse(
+        &dir,
+        &zoomed_url,
+        &[size, budget, format!("--screenshot={}", s4.display())],
+    );
+    let (a, b) = (
+        image::open(&s1).unwrap().to_rgb8(),
+        image::open(&s4).unwrap().to_rgb8(),
+    );
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(
+        differing > 1000,
+        "the zoomed view differs from the unzoomed one ({differing} pixels)"
+    );
+}
+
+/// Fraction of pixels within a small tolerance.
+fn agreement(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
+    let close = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).all(|c| p.0[c].abs_diff(q.0[c]) <= 64))
+        .count();
+    close as f64 / (a.width() * a.height()) as f64
+}
+
+#[test]
+fn animated_svg_in_the_browser_matches_the_end_frames() {
+    let dir = scratch("anim");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    // Played once: a long animation screenshot right after load is at its
+    // start; a 0.1 s one is frozen at its end by the time of the screenshot
+    // (an <img>'s animation clock runs in real time, not virtual time).
+    let animation = |k: &str, out: &Path| {
+        linemorph(&[
+            "animate".as_ref(),
+            a.as_os_str(),
+            b.as_os_str(),
+            "--no-align".as_ref(),
+            "-k".as_ref(),
+            k.as_ref(),
+            "--fps".as_ref(),
+            "30".as_ref(),
+            "--repeat".as_ref(),
+            "once".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ])
+    };
+    let (long, short) = (dir.join("long.svg"), dir.join("short.svg"));
+    animation("600", &long);
+    animation("3", &short);
+    let frames = dir.join("frames/");
+    animation("1", &frames);
+    let s0 = image::open(frames.join("frame_000.png")).unwrap().to_rgb8();
+    let sk = image::open(frames.join("frame_001.png")).unwrap().to_rgb8();
+    let (w, h) = s0.dimensions();
+
+    for (name, svg, budget, expected) in [("start", &long, 50, &s0), ("end", &short, 5_000, &sk)] {
+        let file = svg.file_name().unwrap().to_string_lossy().into_owned();
+        let page = dir.join(format!("img-{name}.html"));
+        std::fs::write(
+            &page,
+            format!("<!DOCTYPE html><html><body style=\"margin:0\"><img src=\"{file}\" style=\"display:block\"></body></html>"),
+        )
+        .unwrap();
+        for (how, target) in [("document", url(svg)), ("img", url(&page))] {
+            let shot = dir.join(format!("{how}-{name}.png"));
+            let (_, log) = browse(
+                &dir,
+                &target,
+                &[
+                    format!("--window-size={w},{h}"),
+                    format!("--virtual-time-budget={budget}"),
+                    format!("--screenshot={}", shot.display()),
+                ],
+            );
+            assert!(
+                console_errors(&log).is_empty(),
+                "{:?}",
+                console_errors(&log)
+            );
+            let got = image::open(&shot).unwrap().to_rgb8();
+            assert_eq!(got.dimensions(), (w, h));
+            let agree = agreement(&got, expected);
+            eprintln!("{how} at its {name}: {agree:.4} of pixels agree with our raster frame");
+            assert!(
+                agree >= 0.97,
+                "{how} at its {name}: only {agree:.4} agree; see {}",
+                shot.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn player_page_runs_and_seeks() {
+    let dir = scratch("player");
+    let html = dir.join("player.html");
+    linemorph(&[
+        "animate".as_ref(),
+        sample("woman_crying.png").as_os_str(),
+        sample("woman_smile.png").as_os_str(),
+        "-k".as_ref(),
+        "10".as_ref(),
+        "-o".as_ref(),
+        html.as_os_str(),
+    ]);
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        page.contains("id=\"play\"")
+            && page.contains("id=\"scrub\"")
+            && page.contains("id=\"speed\"")
+            && page.contains("id=\"repeat\"")
+    );
+    let budget = "--virtual-time-budget=1000".to_string();
+    let (shots, mut logs) = (Vec::new(), Vec::new());
+    let mut shots = shots;
+    for t in ["0", "1"] {
+        let shot = dir.join(format!("t{t}.png"));
+        let (_, log) = browse(
+            &dir,
+            &format!("{}#t={t}", url(&html)),
+            &[
+                "--window-size=800,600".into(),
+                budget.clone(),
+                format!("--screenshot={}", shot.display()),
+            ],
+        );
+        logs.push(log);
+        shots.push(image::open(&shot).unwrap().to_rgb8());
+    }
+    for log in &logs {
+        assert!(console_errors(log).is_empty(), "{:?}", console_errors(log));
+    }
+    let differing = shots[0]
+        .pixels()
+        .zip(shots[1].pixels())
+        .filter(|(p, q)| p != q)
+        .count();
+    assert!(
+        differing > 1000,
+        "seeking to B changes the picture ({differing} pixels)"
+    );
+}
