@@ -2,43 +2,13 @@
 //! the library: end frames equal the portraits, outputs decode, and the
 //! stroke mode keeps lines whole.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use common::{linemorph, ok, sample, scratch};
 
 use linemorph::morph::{correspondences, frame_bilevel};
 use linemorph::raster::dt::Metric;
 use linemorph::raster::Bitmap;
-
-fn sample(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples")
-        .join(name)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linemorph-anim-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn linemorph(args: &[&std::ffi::OsStr]) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
-    out
-}
-
-fn ok(args: &[&std::ffi::OsStr]) {
-    let out = linemorph(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 fn os(s: &str) -> &std::ffi::OsStr {
     s.as_ref()

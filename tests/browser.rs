@@ -5,8 +5,12 @@
 //! These tests need Debian's `chromium` (`apt-get install chromium`; `.ci/run`
 //! installs it). Without it they fail and say so; they never pass silently.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use common::{ok as linemorph, sample, scratch};
 
 fn chromium() -> PathBuf {
     let candidates = [
@@ -22,31 +26,6 @@ fn chromium() -> PathBuf {
     panic!(
         "the browser tests need Chromium: install Debian's package with `apt-get install chromium` \
          (or set CHROMIUM to its path); `.ci/run` installs it"
-    );
-}
-
-fn sample(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples")
-        .join(name)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linemorph-browser-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn linemorph(args: &[&std::ffi::OsStr]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
     );
 }
 

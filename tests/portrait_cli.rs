@@ -1,27 +1,14 @@
 //! The real binary on the bundled samples: `portrait --flrec`, `regions`,
 //! `edges`, and the errors a user sees.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
 
+use common::{sample, scratch};
+
 use serde_json::Value;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_linemorph"))
-}
-
-fn sample(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples")
-        .join(name)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linemorph-it-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn run_ok(cmd: &mut Command) -> std::process::Output {
     let out = cmd.output().expect("binary runs");
@@ -32,6 +19,10 @@ fn run_ok(cmd: &mut Command) -> std::process::Output {
     );
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
     out
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_linemorph"))
 }
 
 fn flrec(photo: &str, extra: &[&str], dir: &Path) -> Value {

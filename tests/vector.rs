@@ -2,8 +2,12 @@
 //! our tiny-skia renderer draws, and carries what viewers need; the traced
 //! two-tone fill matches the bitmap.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use common::{ok as run, sample, scratch};
 
 use linemorph::lines::fit::FitParams;
 use linemorph::lines::outline::remove_small_regions;
@@ -25,31 +29,6 @@ const SAMPLES: [&str; 6] = [
     "woman_sad.png",
     "woman_smile.png",
 ];
-
-fn sample(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("samples")
-        .join(name)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linemorph-vec-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run(args: &[&std::ffi::OsStr]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_linemorph"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 /// Writes expected | difference | actual beside the test's outputs, so a
 /// failure can be looked at.
