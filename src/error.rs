@@ -7,6 +7,20 @@ pub enum Error {
     /// The bytes are not a decodable JPEG or PNG, or exceed the limits.
     #[error("cannot decode the image: {0}")]
     Decode(String),
+    /// The image exceeds a decoding limit; it was refused from its header,
+    /// before any pixel was decoded.
+    #[error("the image is {width}×{height} pixels; {limit}")]
+    TooLarge {
+        /// Width in pixels, as the header declares it.
+        width: u32,
+        /// Height in pixels, as the header declares it.
+        height: u32,
+        /// Which limit it exceeds.
+        limit: Limit,
+    },
+    /// The data ends before the image does.
+    #[error("cannot decode the image: the file is truncated ({0})")]
+    Truncated(String),
     /// The photo is too small to hold a face.
     #[error("the image is {width}×{height} pixels; at least 32×32 is needed")]
     TooSmall {
@@ -37,4 +51,54 @@ pub enum Error {
     /// Encoding an output image failed.
     #[error("cannot encode the image: {0}")]
     Encode(String),
+}
+
+/// A decoding limit that an image exceeds, with the limit and what the image
+/// would need.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// A side is longer than the largest accepted side (pixels).
+    Side {
+        /// The largest accepted width or height.
+        max: u32,
+    },
+    /// Width × height is more than the largest accepted pixel count.
+    Pixels {
+        /// The largest accepted number of pixels.
+        max: u64,
+    },
+    /// Decoding would allocate more than allowed (bytes).
+    Alloc {
+        /// What decoding would need, in bytes.
+        needed: u64,
+        /// The largest accepted allocation, in bytes.
+        max: u64,
+    },
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const MIB: f64 = (1u64 << 20) as f64;
+        match *self {
+            Limit::Side { max } => write!(f, "the longest side accepted is {max} pixels"),
+            Limit::Pixels { max } if max >= 100_000 => write!(
+                f,
+                "the most accepted is {max} pixels ({} megapixels)",
+                fmt_mega(max)
+            ),
+            Limit::Pixels { max } => write!(f, "the most accepted is {max} pixels"),
+            Limit::Alloc { needed, max } => write!(
+                f,
+                "decoding it needs {:.0} MiB and the most allowed is {:.0} MiB",
+                (needed as f64 / MIB).ceil(),
+                (max as f64 / MIB).floor()
+            ),
+        }
+    }
+}
+
+/// `n / 1e6` with at most one decimal, trailing `.0` dropped.
+fn fmt_mega(n: u64) -> String {
+    let s = format!("{:.1}", n as f64 / 1e6);
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
 }

@@ -4,9 +4,85 @@
 
 mod cli;
 
+use std::panic;
+
+use clap::error::ErrorKind;
 use clap::Parser;
 
+/// One line: the lines of a message, trimmed, joined by `; ` (a message
+/// without line breaks is kept as it is).
+fn one_line(text: &str) -> String {
+    if !text.contains(['\n', '\r']) {
+        return text.to_string();
+    }
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The first paragraph of a clap error (what is wrong, with the arguments
+/// it lists on the following lines) and its tip, as one line; the usage
+/// block that follows is what `--help` is for.
+fn clap_message(e: &clap::Error) -> String {
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand
+    ) {
+        return "no command given".into();
+    }
+    let text = e.to_string();
+    let mut head: Vec<String> = Vec::new();
+    let mut tips: Vec<String> = Vec::new();
+    for line in text.lines() {
+        let line = line.trim();
+        if line.starts_with("Usage:") || line.starts_with("For more information") {
+            break;
+        }
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(tip) = line.strip_prefix("tip:") {
+            tips.push(tip.trim().to_string());
+        } else {
+            head.push(
+                line.strip_prefix("error:")
+                    .unwrap_or(line)
+                    .trim()
+                    .to_string(),
+            );
+        }
+    }
+    let mut msg = match head.split_first() {
+        Some((first, rest)) if !rest.is_empty() => format!("{first} {}", rest.join(", ")),
+        Some((first, _)) => first.clone(),
+        None => "invalid arguments".into(),
+    };
+    for t in tips {
+        msg.push_str(&format!("; {t}"));
+    }
+    one_line(&msg)
+}
+
 fn main() {
+    // A panic is a bug, but the user still gets one line and exit code 1.
+    panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "linemorph: internal error: {}{at} (this is a bug; please report it)",
+            one_line(&what)
+        );
+    }));
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
         Err(e) if !e.use_stderr() => {
@@ -15,17 +91,16 @@ fn main() {
             return;
         }
         Err(e) => {
-            // clap's first line says what is wrong; the usage block that
-            // follows is what `--help` is for.
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("linemorph: {first} (see linemorph --help)");
+            eprintln!("linemorph: {} (see linemorph --help)", clap_message(&e));
             std::process::exit(2);
         }
     };
-    if let Err(e) = args.run() {
-        eprintln!("{e}");
-        std::process::exit(e.code);
+    match panic::catch_unwind(panic::AssertUnwindSafe(|| args.run())) {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => {
+            eprintln!("{}", one_line(&e.to_string()));
+            std::process::exit(e.code);
+        }
+        Err(_) => std::process::exit(1),
     }
 }

@@ -225,10 +225,10 @@ fn agreement(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
 fn animated_svg_in_the_browser_matches_the_end_frames() {
     let dir = scratch("anim");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
-    // Played once: a long animation screenshot right after load is at its
+    // Played once: a screenshot of a long animation right after load is at its
     // start; a 0.1 s one is frozen at its end by the time of the screenshot
     // (an <img>'s animation clock runs in real time, not virtual time).
-    let animation = |k: &str, out: &Path| {
+    let animation = |k: &str, fps: &str, out: &Path| {
         linemorph(&[
             "animate".as_ref(),
             a.as_os_str(),
@@ -237,7 +237,7 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
             "-k".as_ref(),
             k.as_ref(),
             "--fps".as_ref(),
-            "30".as_ref(),
+            fps.as_ref(),
             "--repeat".as_ref(),
             "once".as_ref(),
             "-o".as_ref(),
@@ -245,10 +245,11 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
         ])
     };
     let (long, short) = (dir.join("long.svg"), dir.join("short.svg"));
-    animation("600", &long);
-    animation("3", &short);
+    // 600 s: however slow the machine, a screenshot after load is at t ≈ 0.
+    animation("600", "1", &long);
+    animation("3", "30", &short);
     let frames = dir.join("frames/");
-    animation("1", &frames);
+    animation("1", "30", &frames);
     let s0 = image::open(frames.join("frame_000.png")).unwrap().to_rgb8();
     let sk = image::open(frames.join("frame_001.png")).unwrap().to_rgb8();
     let (w, h) = s0.dimensions();

@@ -23,7 +23,7 @@ use linemorph::scene::{build_scene, Scene};
 use linemorph::stroke_morph::{lerp_scene, morph_scenes, RegionMotion, ScenePair};
 use linemorph::style::{BaseMode, Style};
 
-use super::input::{load, LoadedPhoto, PhotoArgs};
+use super::input::{load_with, LimitArgs, LoadedPhoto, PhotoArgs};
 use super::output::{check_not_input, png_bytes, write_atomic, AtomicFile, FrameFolder};
 use super::style::load_style;
 use super::CliError;
@@ -98,6 +98,8 @@ pub struct AnimateArgs {
     /// Keep B as it is, even when its face box is not where A's is.
     #[arg(long)]
     no_align: bool,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Also write the pixel correspondences as JSON.
     #[arg(long, value_name = "PAIRS.json")]
     correspondences: Option<PathBuf>,
@@ -119,6 +121,7 @@ impl AnimateArgs {
             metric: MetricArg::L2,
             crossfade: false,
             no_align: false,
+            limits: LimitArgs::default(),
             correspondences: None,
         }
     }
@@ -341,16 +344,22 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
         check_not_input(c, &[a.a.as_path(), a.b.as_path()])?;
     }
     let style = load_style(&a.style)?;
-    let pa = load(&PhotoArgs {
-        photo: a.a.clone(),
-        face: None,
-        regions: None,
-    })?;
-    let pb = load(&PhotoArgs {
-        photo: a.b.clone(),
-        face: None,
-        regions: None,
-    })?;
+    let pa = load_with(
+        &PhotoArgs {
+            photo: a.a.clone(),
+            face: None,
+            regions: None,
+        },
+        a.limits.decode_limits(),
+    )?;
+    let pb = load_with(
+        &PhotoArgs {
+            photo: a.b.clone(),
+            face: None,
+            regions: None,
+        },
+        a.limits.decode_limits(),
+    )?;
     let pb = if a.no_align {
         if pb.rgb.dimensions() != pa.rgb.dimensions() {
             return Err(CliError::usage(format!(

@@ -1,7 +1,9 @@
 //! Reading a photo and resolving its face layout and analysis settings from
 //! the flags shared by several commands.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use clap::{Args, ValueEnum};
 use image::{GrayImage, RgbImage};
@@ -9,7 +11,7 @@ use image::{GrayImage, RgbImage};
 use linemorph::face::WindowName;
 use linemorph::face::{detect_face, layout_from_face, parse_regions, refine_eyes, Layout, Rect};
 use linemorph::lines::LevelOfDetail;
-use linemorph::photo::{decode, DecodeLimits};
+use linemorph::photo::{decode, DecodeLimits, Limit};
 use linemorph::portrait::{AnalysisOptions, ThresholdSource};
 use linemorph::raster::edges::{EdgeOperator, EdgeParams};
 use linemorph::raster::luma::luma;
@@ -26,16 +28,142 @@ pub enum ThresholdFrom {
 }
 
 /// The photo and how to find the face in it.
-#[derive(Args, Debug, Clone)]
+///
+/// On the command line it also takes the decoding limits ([`LimitArgs`]:
+/// `--max-pixels`, `--max-side`, `--max-alloc`); they are not fields, so a
+/// command can still build `PhotoArgs { photo, face: None, regions: None }`
+/// itself. Parsing them records them for [`load`] (see [`current_limits`]).
+#[derive(Debug, Clone)]
 pub struct PhotoArgs {
     /// The photograph (JPEG or PNG).
     pub photo: PathBuf,
     /// The face box in photo pixels, instead of automatic detection.
-    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
     pub face: Option<Rect>,
     /// The five windows from a JSON file (as written by `linemorph regions --json`).
-    #[arg(long, value_name = "FILE.json")]
     pub regions: Option<PathBuf>,
+}
+
+/// What `PhotoArgs` reads from the command line: its fields and the limits.
+#[derive(Args, Debug, Clone)]
+struct PhotoFlags {
+    /// The photograph (JPEG or PNG).
+    photo: PathBuf,
+    /// The face box in photo pixels, instead of automatic detection.
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
+    face: Option<Rect>,
+    /// The five windows from a JSON file (as written by `linemorph regions --json`).
+    #[arg(long, value_name = "FILE.json")]
+    regions: Option<PathBuf>,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+impl clap::FromArgMatches for PhotoArgs {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        Self::from_arg_matches_mut(&mut m.clone())
+    }
+
+    fn from_arg_matches_mut(m: &mut clap::ArgMatches) -> Result<Self, clap::Error> {
+        let f = PhotoFlags::from_arg_matches_mut(m)?;
+        set_limits(f.limits.decode_limits());
+        Ok(PhotoArgs {
+            photo: f.photo,
+            face: f.face,
+            regions: f.regions,
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl Args for PhotoArgs {
+    fn group_id() -> Option<clap::Id> {
+        PhotoFlags::group_id()
+    }
+
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        let heading = saved_heading(&cmd);
+        PhotoFlags::augment_args(cmd).next_help_heading(heading)
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        let heading = saved_heading(&cmd);
+        PhotoFlags::augment_args_for_update(cmd).next_help_heading(heading)
+    }
+}
+
+/// The help heading in force before the limits' own, to restore after them
+/// so that it does not carry over to the flags the command adds next. (Built
+/// once per run; clap without its `string` feature wants a `'static` str.)
+fn saved_heading(cmd: &clap::Command) -> Option<&'static str> {
+    cmd.get_next_help_heading()
+        .map(|h| &*Box::leak(h.to_string().into_boxed_str()))
+}
+
+/// The decoding limits, checked from the photo's header before any pixel is
+/// decoded.
+#[derive(Args, Debug, Clone, Copy, PartialEq, Eq)]
+#[command(next_help_heading = "Limits")]
+pub struct LimitArgs {
+    /// Refuse photos of more than N pixels (width × height), before decoding.
+    #[arg(long, value_name = "N", default_value_t = DecodeLimits::DEFAULT.max_pixels,
+          value_parser = parse_positive::<u64>)]
+    pub max_pixels: u64,
+    /// Refuse photos wider or taller than PX pixels, before decoding.
+    #[arg(long, value_name = "PX", default_value_t = DecodeLimits::DEFAULT.max_side,
+          value_parser = parse_positive::<u32>)]
+    pub max_side: u32,
+    /// The most memory decoding a photo may take, in MiB (also the largest photo file read).
+    #[arg(long, value_name = "MB", default_value_t = DecodeLimits::DEFAULT.max_alloc >> 20,
+          value_parser = parse_positive::<u64>)]
+    pub max_alloc: u64,
+}
+
+impl Default for LimitArgs {
+    fn default() -> Self {
+        let d = DecodeLimits::DEFAULT;
+        LimitArgs {
+            max_pixels: d.max_pixels,
+            max_side: d.max_side,
+            max_alloc: d.max_alloc >> 20,
+        }
+    }
+}
+
+impl LimitArgs {
+    /// The library's limits these flags describe.
+    pub fn decode_limits(&self) -> DecodeLimits {
+        DecodeLimits {
+            max_side: self.max_side,
+            max_pixels: self.max_pixels,
+            max_alloc: self.max_alloc.saturating_mul(1 << 20),
+        }
+    }
+}
+
+/// The limits given on the command line, if a command took them.
+static LIMITS: Mutex<Option<DecodeLimits>> = Mutex::new(None);
+
+fn set_limits(l: DecodeLimits) {
+    *LIMITS.lock().unwrap_or_else(|e| e.into_inner()) = Some(l);
+}
+
+/// The decoding limits in force: those of the command line when the
+/// command takes them (`portrait`, `regions`, `edges`), else the defaults.
+pub fn current_limits() -> DecodeLimits {
+    LIMITS
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .unwrap_or_default()
+}
+
+/// Whether the limit flags were on this command's line, so a message can
+/// name them.
+fn limits_are_flags() -> bool {
+    LIMITS.lock().unwrap_or_else(|e| e.into_inner()).is_some()
 }
 
 /// Settings of the two-tone illustration and of the detail-line analysis.
@@ -90,6 +218,18 @@ pub struct LodArgs {
     pub no_dots: bool,
 }
 
+/// A whole number >= 1.
+fn parse_positive<T>(s: &str) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialOrd + From<u8>,
+{
+    match s.trim().parse::<T>() {
+        Ok(v) if v >= T::from(1) => Ok(v),
+        Ok(_) => Err("must be at least 1".into()),
+        Err(_) => Err(format!("`{s}` is not a whole number")),
+    }
+}
+
 fn parse_rect(s: &str) -> Result<Rect, String> {
     let v: Vec<&str> = s.split(',').map(str::trim).collect();
     let nums: Result<Vec<u32>, _> = v.iter().map(|p| p.parse::<u32>()).collect();
@@ -135,7 +275,9 @@ fn parse_window_length(s: &str) -> Result<(WindowName, f32), String> {
         .parse()
         .map_err(|_| format!("`{px}` is not a length in pixels"))?;
     if !(px >= 0.0 && px.is_finite()) {
-        return Err(format!("the minimum length must be >= 0, got {px}"));
+        return Err(format!(
+            "the minimum length must be a number >= 0, got {px}"
+        ));
     }
     Ok((name, px))
 }
@@ -150,16 +292,64 @@ pub struct LoadedPhoto {
     pub layout: Layout,
 }
 
-/// Reads and decodes a photo file.
+/// Reads and decodes a photo file under the limits in force.
+#[allow(dead_code)] // for a command that needs the photo without its layout
 pub fn read_photo(path: &Path) -> Result<RgbImage, CliError> {
-    let bytes = std::fs::read(path).map_err(|e| CliError::io(path, format!("cannot read: {e}")))?;
-    decode(&bytes, DecodeLimits::default()).map_err(|e| CliError::io(path, e.to_string()))
+    read_photo_with(path, current_limits())
+}
+
+/// Reads and decodes a photo file: a file larger than the allocation limit
+/// is refused without being read whole, and the decoder's limits are
+/// checked from the image header.
+pub fn read_photo_with(path: &Path, limits: DecodeLimits) -> Result<RgbImage, CliError> {
+    let cannot = |e: std::io::Error| CliError::io(path, format!("cannot read: {e}"));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    if file.metadata().map_err(cannot)?.is_dir() {
+        return Err(CliError::io(
+            path,
+            "cannot read: it is a folder, not a photo".into(),
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(limits.max_alloc.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > limits.max_alloc {
+        return Err(CliError::io(
+            path,
+            format!(
+                "the file is larger than the allocation limit of {} MiB{}",
+                limits.max_alloc >> 20,
+                if limits_are_flags() {
+                    " (raise it with --max-alloc MB)"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    decode(&bytes, limits).map_err(|e| {
+        let hint = match &e {
+            linemorph::Error::TooLarge { limit, .. } if limits_are_flags() => match limit {
+                Limit::Side { .. } => " (raise it with --max-side PX)",
+                Limit::Pixels { .. } => " (raise it with --max-pixels N)",
+                Limit::Alloc { .. } => " (raise it with --max-alloc MB)",
+            },
+            _ => "",
+        };
+        CliError::io(path, format!("{e}{hint}"))
+    })
 }
 
 /// Reads the photo and resolves its layout: `--regions`, else `--face`,
 /// else automatic detection, else (with a warning) a centred box.
 pub fn load(args: &PhotoArgs) -> Result<LoadedPhoto, CliError> {
-    let rgb = read_photo(&args.photo)?;
+    load_with(args, current_limits())
+}
+
+/// [`load`] under the given decoding limits.
+pub fn load_with(args: &PhotoArgs, limits: DecodeLimits) -> Result<LoadedPhoto, CliError> {
+    let rgb = read_photo_with(&args.photo, limits)?;
     let luma = luma(&rgb);
     let (w, h) = rgb.dimensions();
     let layout = if let Some(path) = &args.regions {

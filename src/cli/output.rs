@@ -1,43 +1,113 @@
 //! Writing outputs so that nothing is lost: into a temporary file beside the
 //! target, renamed into place only once complete.
 
+use std::ffi::OsString;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::CliError;
 
-/// Writes `bytes` to `path` atomically: on any failure the previous file (if
-/// any) is untouched and no temporary file is left behind.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let err = |e: std::io::Error| CliError::io(path, format!("cannot write: {e}"));
+/// The folder `path` goes into, which must exist and be a folder.
+fn check_folder(path: &Path) -> Result<PathBuf, CliError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
-        return Err(CliError::io(
-            path,
-            format!("cannot write: the folder {} does not exist", dir.display()),
-        ));
+        let why = if dir.exists() {
+            format!("{} is not a folder", dir.display())
+        } else {
+            format!("the folder {} does not exist", dir.display())
+        };
+        return Err(CliError::io(path, format!("cannot write: {why}")));
     }
-    let name = path
+    Ok(dir)
+}
+
+/// Where an output really goes and its temporary beside it.
+struct Beside {
+    /// The file renamed over: the target, or what a symlink target points to
+    /// (so the link stays a link and its file is replaced).
+    dest: PathBuf,
+    /// `.NAME.tmp-PID` in the same folder, built from the raw name so a
+    /// non-UTF-8 name keeps its bytes.
+    tmp: PathBuf,
+}
+
+/// Checks that `path` can be an output: its folder exists and is a folder,
+/// and it is not itself a folder or a device; resolves a symlink.
+fn temp_beside(path: &Path) -> Result<Beside, CliError> {
+    let cannot = |why: String| CliError::io(path, format!("cannot write: {why}"));
+    let mut dest = path.to_path_buf();
+    if let Ok(meta) = fs::symlink_metadata(path) {
+        if meta.file_type().is_symlink() {
+            if let Ok(real) = fs::canonicalize(path) {
+                dest = real;
+            }
+        }
+        match fs::metadata(&dest) {
+            Ok(m) if m.is_dir() => return Err(cannot("it is a folder; name a file".into())),
+            Ok(m) if !m.is_file() => return Err(cannot("it is not a regular file".into())),
+            _ => {}
+        }
+    }
+    let dir = check_folder(&dest).map_err(|mut e| {
+        e.path = Some(path.display().to_string());
+        e
+    })?;
+    let name = dest
         .file_name()
-        .ok_or_else(|| CliError::io(path, "cannot write: the path names no file".into()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+        .ok_or_else(|| cannot("the path names no file".into()))?;
+    let mut tmp = OsString::from(".");
+    tmp.push(name);
+    tmp.push(format!(".tmp-{}", std::process::id()));
+    Ok(Beside {
+        tmp: dir.join(tmp),
+        dest,
+    })
+}
+
+/// Creates the temporary file, replacing a stale one of the same name (from
+/// a killed run with the same process id) without following it if it is a
+/// link; with the permissions of the file it will replace, if any.
+fn create_temp(b: &Beside) -> std::io::Result<fs::File> {
+    let open = || {
+        fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&b.tmp)
+    };
+    let f = match open() {
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            fs::remove_file(&b.tmp)?;
+            open()?
+        }
+        r => r?,
+    };
+    if let Ok(m) = fs::metadata(&b.dest) {
+        let _ = f.set_permissions(m.permissions());
+    }
+    Ok(f)
+}
+
+/// Writes `bytes` to `path` atomically: on any failure the previous file (if
+/// any) is untouched and no temporary file is left behind.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let b = temp_beside(path)?;
+    let mut created = false;
     let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
+        let mut f = create_temp(&b)?;
+        created = true;
         f.write_all(bytes)?;
         f.sync_all()?;
-        fs::rename(&tmp, path)
+        fs::rename(&b.tmp, &b.dest)
     })();
     if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(err(e));
+        if created {
+            let _ = fs::remove_file(&b.tmp);
+        }
+        return Err(CliError::io(path, format!("cannot write: {e}")));
     }
     Ok(())
 }
@@ -51,8 +121,10 @@ pub fn png_bytes(img: &image::RgbImage) -> Result<Vec<u8>, CliError> {
 }
 
 /// Refuses an output path that names one of the inputs, so a typo cannot
-/// overwrite a photo.
+/// overwrite a photo; and one whose folder is missing or not a folder, so
+/// that a command writing several outputs fails before it writes any.
 pub fn check_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+    check_folder(output)?;
     let out = fs::canonicalize(output).ok();
     for input in inputs {
         let same = match (&out, fs::canonicalize(input).ok()) {
@@ -74,31 +146,24 @@ pub fn check_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> 
 /// part-way leaves the target as it was and no temporary behind.
 pub struct AtomicFile {
     target: PathBuf,
+    dest: PathBuf,
     tmp: PathBuf,
     file: Option<fs::File>,
+    committed: bool,
 }
 
 impl AtomicFile {
     /// Creates the temporary file beside `target`.
     pub fn create(target: &Path) -> Result<AtomicFile, CliError> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = target
-            .file_name()
-            .ok_or_else(|| CliError::io(target, "cannot write: the path names no file".into()))?;
-        let tmp = dir.join(format!(
-            ".{}.tmp-{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = fs::File::create(&tmp)
-            .map_err(|e| CliError::io(target, format!("cannot write: {e}")))?;
+        let b = temp_beside(target)?;
+        let file =
+            create_temp(&b).map_err(|e| CliError::io(target, format!("cannot write: {e}")))?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
-            tmp,
+            dest: b.dest,
+            tmp: b.tmp,
             file: Some(file),
+            committed: false,
         })
     }
 
@@ -109,19 +174,23 @@ impl AtomicFile {
 
     /// Flushes the file and renames it over the target.
     pub fn commit(mut self) -> Result<(), CliError> {
-        let f = self.file.take().expect("open until committed");
-        let target = self.target.clone();
+        // On any failure here `self` drops with the temporary still
+        // uncommitted, and Drop removes it.
+        let f = self.file.as_ref().expect("open until committed");
         f.sync_all()
-            .map_err(|e| CliError::io(&target, format!("cannot write: {e}")))?;
-        drop(f);
-        fs::rename(&self.tmp, &self.target)
-            .map_err(|e| CliError::io(&target, format!("cannot write: {e}")))
+            .map_err(|e| CliError::io(&self.target, format!("cannot write: {e}")))?;
+        self.file = None;
+        fs::rename(&self.tmp, &self.dest)
+            .map_err(|e| CliError::io(&self.target, format!("cannot write: {e}")))?;
+        self.committed = true;
+        Ok(())
     }
 }
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.file.take().is_some() {
+        if !self.committed {
+            self.file = None;
             let _ = fs::remove_file(&self.tmp);
         }
     }
@@ -143,26 +212,26 @@ impl FrameFolder {
         let tmp = if target.is_dir() {
             target.join(format!(".frames.tmp-{}", std::process::id()))
         } else {
-            let parent = match target.parent() {
-                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-                _ => PathBuf::from("."),
-            };
-            if !parent.is_dir() {
+            if target.exists() {
                 return Err(CliError::io(
                     target,
-                    format!(
-                        "cannot write: the folder {} does not exist",
-                        parent.display()
-                    ),
+                    "cannot write: it exists and is not a folder".into(),
                 ));
             }
-            let name = target
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            parent.join(format!(".{name}.tmp-{}", std::process::id()))
+            let parent = check_folder(target)?;
+            let name = target.file_name().ok_or_else(|| {
+                CliError::io(target, "cannot write: the path names no folder".into())
+            })?;
+            let mut tmp = OsString::from(".");
+            tmp.push(name);
+            tmp.push(format!(".tmp-{}", std::process::id()));
+            parent.join(tmp)
         };
-        fs::create_dir_all(&tmp)
+        // A stale temporary of a killed run with the same process id goes
+        // first (a link is removed, not followed).
+        let _ = fs::remove_dir_all(&tmp);
+        let _ = fs::remove_file(&tmp);
+        fs::create_dir(&tmp)
             .map_err(|e| CliError::io(target, format!("cannot create the folder: {e}")))?;
         Ok(FrameFolder {
             target: target.to_path_buf(),
@@ -222,6 +291,62 @@ mod tests {
         assert_eq!(fs::read(&p).unwrap(), b"two");
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
         assert!(write_atomic(&dir.join("missing/x.txt"), b"x").is_err());
+        assert!(write_atomic(&dir.join("a.txt/x.txt"), b"x").is_err());
+        assert!(
+            write_atomic(&dir, b"x").is_err(),
+            "a folder is not replaced"
+        );
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_symlinked_output_replaces_the_file_it_points_to() {
+        let dir = std::env::temp_dir().join(format!("linemorph-link-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let real = dir.join("real.svg");
+        fs::write(&real, b"old").unwrap();
+        let link = dir.join("link.svg");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(fs::read(&real).unwrap(), b"new");
+        // A stale temporary is replaced, not appended to or followed.
+        let stale = dir.join(format!(".real.svg.tmp-{}", std::process::id()));
+        fs::write(&stale, b"stale stale stale").unwrap();
+        write_atomic(&real, b"newer").unwrap();
+        assert_eq!(fs::read(&real).unwrap(), b"newer");
+        assert!(!stale.exists());
+        assert!(write_atomic(Path::new("/dev/null"), b"x").is_err());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_uncommitted_file_leaves_nothing() {
+        let dir =
+            std::env::temp_dir().join(format!("linemorph-uncommitted-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("a.gif");
+        fs::write(&target, b"before").unwrap();
+        {
+            let mut f = AtomicFile::create(&target).unwrap();
+            f.file().write_all(b"half").unwrap();
+        }
+        {
+            let frames = FrameFolder::create(&dir.join("frames")).unwrap();
+            frames.write("frame_000.png", b"x").unwrap();
+        }
+        let names: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["a.gif"]);
+        assert_eq!(fs::read(&target).unwrap(), b"before");
         fs::remove_dir_all(&dir).unwrap();
     }
 }
