@@ -37,19 +37,27 @@ fn bench(c: &mut Criterion) {
     let y = photo_luma();
     let g = GrayF::from_luma(&y);
     let mask = gradient_mask(&g, 0.05);
-    let shifted = Bitmap::from_fn(1024, 1024, |x, yy| mask.get((x + 7) % 1024, (yy + 5) % 1024));
+    let shifted = Bitmap::from_fn(1024, 1024, |x, yy| {
+        mask.get((x + 7) % 1024, (yy + 5) % 1024)
+    });
     let ink = two_tone(&y, otsu_threshold(&histogram(&y, None)));
 
     let mut group = c.benchmark_group("morph-1024");
     group.sample_size(10);
-    group.bench_function("edt+ft l2 [grad]", |b| b.iter(|| feature_transform(black_box(&mask))));
-    group.bench_function("edt+ft l1 [grad]", |b| b.iter(|| feature_transform_metric(black_box(&mask), Metric::L1)));
+    group.bench_function("edt+ft l2 [grad]", |b| {
+        b.iter(|| feature_transform(black_box(&mask)))
+    });
+    group.bench_function("edt+ft l1 [grad]", |b| {
+        b.iter(|| feature_transform_metric(black_box(&mask), Metric::L1))
+    });
     group.bench_function("correspondences [grad]", |b| {
         b.iter(|| correspondences(black_box(&mask), &shifted, Metric::L2))
     });
     group.bench_function("gif 61 frames [otsu]", |b| {
         b.iter(|| {
-            let mut sink = GifSink::new(Vec::new(), 1024, 1024, [255; 3], [0; 3], 30.0, Repeat::Loop).expect("valid gif");
+            let mut sink =
+                GifSink::new(Vec::new(), 1024, 1024, [255; 3], [0; 3], 30.0, Repeat::Loop)
+                    .expect("valid gif");
             for i in 0..61 {
                 let frame = Bitmap::from_fn(1024, 1024, |x, yy| ink.get((x + i) % 1024, yy));
                 sink.push_bitmap(&frame).expect("encodes");

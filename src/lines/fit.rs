@@ -119,6 +119,10 @@ const NEWTON_STEPS: usize = 1;
 /// parameterization quickly, the free one then removes the estimate's bias.
 const CONSTRAINED_ROUNDS: usize = 2;
 
+/// The smallest tolerance used, pixels: requests below it (0, negative,
+/// NaN) fit at this.
+pub const MIN_TOLERANCE: f32 = 1e-3;
+
 /// Parameters of [`fit`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FitParams {
@@ -587,8 +591,11 @@ impl<'a> Fitter<'a> {
             closed,
             // Slices never exceed isize::MAX elements.
             n: raw.len() as isize,
-            // `max` returns the other operand for NaN: NaN becomes 0.
-            tolerance: params.tolerance.max(0.0),
+            // `max` returns the other operand for NaN: NaN becomes the
+            // floor. A floor above float noise keeps a segment between two
+            // neighbouring samples always acceptable, so splitting ends
+            // (at exactly 0 rounding could reject it forever).
+            tolerance: params.tolerance.max(MIN_TOLERANCE),
             corner_angle: params.corner_angle.to_radians(),
             params: vec![0.0; raw.len()],
             u: Vec::new(),
@@ -1446,14 +1453,9 @@ mod tests {
                     corner_angle,
                 },
             );
-            let d = check(
-                &pts,
-                false,
-                if tolerance > 0.0 { tolerance } else { 0.0 },
-                &f,
-            );
+            let d = check(&pts, false, tolerance.max(MIN_TOLERANCE), &f);
             if tolerance.is_finite() && tolerance <= 1e-6 || tolerance.is_nan() {
-                assert!(d <= 1e-3, "interpolating fit deviates {d}");
+                assert!(d <= MIN_TOLERANCE + 1e-4, "interpolating fit deviates {d}");
             }
         }
     }

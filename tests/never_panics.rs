@@ -1,0 +1,469 @@
+//! Bounded stand-ins for the fuzzers in `fuzz/`: random small inputs through
+//! the decode-free pipeline (analysis, drawing in every style and in random
+//! styles, SVG) and through the bitmap algorithms. They assert little more
+//! than "does not panic"; the fuzz targets' own checks come along by
+//! running their bodies (`fuzz/src/lib.rs`, included below). Inputs that
+//! once crashed a fuzzer are kept in `tests/data/fuzz/<target>-<n>.bin` and
+//! replayed by [`fuzz_crash_inputs_do_not_panic`].
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use image::GrayImage;
+use proptest::prelude::*;
+
+use linemorph::face::{layout_from_face, Rect};
+use linemorph::portrait::{analyze, portrait_drawing, style_lod, AnalysisOptions};
+use linemorph::render::svg::to_svg;
+use linemorph::render::View;
+use linemorph::style::{builtin, builtin_names, parse_style, BaseMode, Cap, Color, Join, Style};
+
+#[allow(dead_code)]
+#[path = "../fuzz/src/lib.rs"]
+mod fuzz_bodies;
+
+// ---------------------------------------------------------------------------
+// The portrait pipeline
+// ---------------------------------------------------------------------------
+
+/// A `n × n` photo: random pixels, all black, all white, or random 8×8
+/// blocks (large flat regions with edges between them, closer to a photo).
+fn photo() -> impl Strategy<Value = GrayImage> {
+    (8u32..=64).prop_flat_map(|n| {
+        let len = (n * n) as usize;
+        prop_oneof![
+            proptest::collection::vec(any::<u8>(), len)
+                .prop_map(move |px| GrayImage::from_raw(n, n, px).unwrap()),
+            Just(GrayImage::from_pixel(n, n, image::Luma([0]))),
+            Just(GrayImage::from_pixel(n, n, image::Luma([255]))),
+            proptest::collection::vec(any::<u8>(), 64).prop_map(move |blocks| {
+                GrayImage::from_fn(n, n, |x, y| {
+                    let (bx, by) = ((x * 8 / n) as usize, (y * 8 / n) as usize);
+                    image::Luma([blocks[by * 8 + bx]])
+                })
+            }),
+        ]
+    })
+}
+
+fn color() -> impl Strategy<Value = Color> {
+    any::<[u8; 3]>().prop_map(|[r, g, b]| Color::new(r, g, b))
+}
+
+/// A style with every field set to a random value inside its documented
+/// range, starting from pen-and-ink.
+fn style() -> impl Strategy<Value = Style> {
+    let base = (
+        prop_oneof![
+            Just(BaseMode::Fill),
+            Just(BaseMode::Outline),
+            Just(BaseMode::Hatch),
+            Just(BaseMode::None),
+        ],
+        color(),
+        0.0f32..=1.0,
+        0.0f32..=50.0,
+        -180.0f32..=180.0,
+        0.5f32..=100.0,
+        0.05f32..=20.0,
+        any::<bool>(),
+        prop_oneof![0u32..=64, 0u32..=1_000_000],
+    );
+    let detail = (
+        0.05f32..=50.0,
+        0.0f32..=1.0,
+        color(),
+        0.0f32..=0.5,
+        prop_oneof![Just(Cap::Butt), Just(Cap::Round), Just(Cap::Square)],
+        prop_oneof![Just(Join::Miter), Just(Join::Round), Just(Join::Bevel)],
+        proptest::array::uniform5(proptest::option::of(prop_oneof![
+            0.0f32..=20.0,
+            0.0f32..=10_000.0
+        ])),
+        any::<bool>(),
+        0.0f32..=20.0,
+        0.0f32..=5.0,
+        any::<u64>(),
+    );
+    let fit = (0.05f32..=10.0, 1.0f32..=179.0);
+    (color(), base, detail, fit).prop_map(|(paper, b, d, f)| {
+        let mut s = builtin("pen-and-ink").expect("built-in style");
+        s.paper.color = paper;
+        s.base.mode = b.0;
+        s.base.color = b.1;
+        s.base.opacity = b.2;
+        s.base.outline_width = b.3;
+        s.base.hatch_angle = b.4;
+        s.base.hatch_spacing = b.5;
+        s.base.hatch_width = b.6;
+        s.base.cross_hatch = b.7;
+        s.base.min_area = b.8;
+        s.detail.width = d.0;
+        s.detail.intensity = d.1;
+        s.detail.color = d.2;
+        s.detail.taper = d.3;
+        s.detail.cap = d.4;
+        s.detail.join = d.5;
+        s.detail.min_length.per_window = d.6;
+        s.detail.dots = d.7;
+        s.detail.dot_radius = d.8;
+        s.detail.jitter = d.9;
+        s.detail.seed = d.10;
+        s.fit.tolerance = f.0;
+        s.fit.corner_angle = f.1;
+        s
+    })
+}
+
+/// A number as TOML: ordinary, huge, negative, zero, or a special value.
+fn toml_number() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (-1e3f64..1e3).prop_map(|x| format!("{x:?}")),
+        any::<f64>().prop_map(|x| format!("{x:e}").replace("NaN", "nan")),
+        any::<i64>().prop_map(|x| x.to_string()),
+        Just("0".to_owned()),
+        Just("-0.0".to_owned()),
+        Just("nan".to_owned()),
+        Just("inf".to_owned()),
+        Just("-inf".to_owned()),
+        Just("1e39".to_owned()),
+        Just("18446744073709551616".to_owned()),
+    ]
+}
+
+/// Style file text setting random keys to random numbers (mostly out of
+/// range), plus some words and colours, under an optional `extends`.
+fn style_text() -> impl Strategy<Value = String> {
+    const NUMERIC: [(&str, &str); 17] = [
+        ("base", "opacity"),
+        ("base", "outline_width"),
+        ("base", "hatch_angle"),
+        ("base", "hatch_spacing"),
+        ("base", "hatch_width"),
+        ("base", "min_area"),
+        ("detail", "width"),
+        ("detail", "intensity"),
+        ("detail", "taper"),
+        ("detail", "min_length"),
+        ("detail", "dot_radius"),
+        ("detail", "jitter"),
+        ("detail", "seed"),
+        ("fit", "tolerance"),
+        ("fit", "corner_angle"),
+        ("detail", "cap"),
+        ("base", "mode"),
+    ];
+    let entry = (0..NUMERIC.len(), toml_number());
+    (
+        proptest::option::of(prop_oneof![
+            Just("line-drawing"),
+            Just("pen-and-ink"),
+            Just("two-tone"),
+            Just("nonexistent"),
+        ]),
+        proptest::collection::vec(entry, 0..8),
+        proptest::option::of("#[0-9a-fA-F]{0,7}"),
+    )
+        .prop_map(|(extends, entries, colour)| {
+            let mut text = String::new();
+            if let Some(parent) = extends {
+                text.push_str(&format!("extends = \"{parent}\"\n"));
+            }
+            for table in ["paper", "base", "detail", "fit"] {
+                text.push_str(&format!("[{table}]\n"));
+                if table == "paper" {
+                    if let Some(c) = &colour {
+                        text.push_str(&format!("color = \"{c}\"\n"));
+                    }
+                }
+                let mut seen = Vec::new();
+                for (i, value) in &entries {
+                    let (t, key) = NUMERIC[*i];
+                    if t == table && !seen.contains(&key) {
+                        seen.push(key);
+                        text.push_str(&format!("{key} = {value}\n"));
+                    }
+                }
+            }
+            text
+        })
+}
+
+/// The pipeline on `luma` with a centred face box, in `style`; the SVG.
+fn portrait_svg(luma: &GrayImage, style: &Style) -> String {
+    let (w, h) = luma.dimensions();
+    let face = Rect {
+        x: w / 4,
+        y: h / 4,
+        w: (w / 2).max(1),
+        h: (h / 2).max(1),
+    };
+    let layout = layout_from_face(face, w, h);
+    let analysis = analyze(luma, &layout, &AnalysisOptions::default());
+    let lod = style_lod(face.w as f32, style);
+    let (_, drawing) = portrait_drawing(&analysis, &lod, style);
+    let svg = to_svg(&drawing, View::whole(w, h));
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
+    svg
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn portrait_in_every_builtin_style(luma in photo()) {
+        for name in builtin_names() {
+            portrait_svg(&luma, &builtin(name).expect("built-in style"));
+        }
+    }
+
+    #[test]
+    fn portrait_in_random_styles(luma in photo(), style in style()) {
+        portrait_svg(&luma, &style);
+    }
+
+    #[test]
+    fn out_of_range_style_text(text in style_text(), luma in photo()) {
+        // Whatever gets through validation must draw.
+        if let Ok(style) = parse_style(&text, &mut |_| None) {
+            portrait_svg(&luma, &style);
+        }
+        fuzz_bodies::style(text.as_bytes());
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The bitmap algorithms
+// ---------------------------------------------------------------------------
+
+/// Input for the `bitmap` fuzz body: a header (width, height, outline
+/// `min_area`, shift, fit tolerance, corner angle) and the pixels, one bit
+/// each. Sides 0..=48; ink density from sparse to full.
+fn bitmap_input() -> impl Strategy<Value = Vec<u8>> {
+    // The tolerance byte (hdr[2]) is kept above 0 while bitmap-1 (fit never
+    // returns at tolerance 0) is open: a hang cannot be caught in-process.
+    let header =
+        (any::<u8>(), any::<u8>(), 1u8..=255, any::<u8>()).prop_map(|(a, b, c, d)| [a, b, c, d]);
+    (0u8..=48, 0u8..=48, header, 0u32..=8).prop_flat_map(|(w, h, hdr, density)| {
+        let bits = w as usize * h as usize;
+        proptest::collection::vec(proptest::bool::weighted(density as f64 / 8.0), bits).prop_map(
+            move |px| {
+                let mut bytes = vec![w, h, hdr[0], hdr[1], hdr[2], hdr[3]];
+                bytes.resize(6 + bits.div_ceil(8), 0);
+                for (i, ink) in px.into_iter().enumerate() {
+                    bytes[6 + i / 8] |= u8::from(ink) << (i % 8);
+                }
+                bytes
+            },
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Thinning, tracking, outlines, the feature transform in every metric,
+    /// fitting the tracked chains and the morph with a shifted copy.
+    #[test]
+    fn bitmap_pieces(input in bitmap_input()) {
+        fuzz_bodies::bitmap(&input);
+    }
+
+    /// Regions text with random numbers for a random photo size.
+    #[test]
+    fn regions_text(
+        w in 0u16..=600,
+        h in 0u16..=600,
+        nums in proptest::array::uniform26(prop_oneof![0u32..=600, any::<u32>()]),
+        same_size in any::<bool>(),
+    ) {
+        let (fw, fh) = if same_size { (u32::from(w), u32::from(h)) } else { (nums[24], nums[25]) };
+        let names = ["LE", "RE", "LC", "RC", "FH"];
+        let windows: Vec<String> = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let r = &nums[4 + 4 * i..8 + 4 * i];
+                format!(r#"{{"name":"{n}","x":{},"y":{},"w":{},"h":{}}}"#, r[0], r[1], r[2], r[3])
+            })
+            .collect();
+        let text = format!(
+            r#"{{"width":{fw},"height":{fh},"face":{{"x":{},"y":{},"w":{},"h":{}}},"windows":[{}]}}"#,
+            nums[0], nums[1], nums[2], nums[3], windows.join(",")
+        );
+        let mut data = [w.to_le_bytes(), h.to_le_bytes()].concat();
+        data.extend_from_slice(text.as_bytes());
+        fuzz_bodies::regions(&data);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Fuzz seeds and crash inputs
+// ---------------------------------------------------------------------------
+
+/// Runs the fuzz body named by a file's prefix (`style-3.bin` → `style`).
+fn run_fuzz_body(path: &Path) {
+    let data = std::fs::read(path).unwrap();
+    let name = path.file_name().unwrap().to_string_lossy();
+    let target = name.split(['-', '.']).next().unwrap_or_default();
+    match target {
+        "style" => fuzz_bodies::style(&data),
+        "regions" => fuzz_bodies::regions(&data),
+        "photo" => fuzz_bodies::photo(&data),
+        "bitmap" => fuzz_bodies::bitmap(&data),
+        _ => panic!("{}: no fuzz target named {target:?}", path.display()),
+    }
+}
+
+/// The environment variable that makes [`replay_one_fuzz_input`] run.
+const REPLAY_VAR: &str = "LINEMORPH_REPLAY_FUZZ_INPUT";
+
+/// How long one replayed input may take before it counts as a hang.
+const REPLAY_DEADLINE: Duration = Duration::from_secs(10);
+
+/// Helper for [`replay`]: runs the file named by [`REPLAY_VAR`] in this
+/// process. Ignored, so a plain `cargo test` never runs it by itself.
+#[test]
+#[ignore = "run by replay() in a child process"]
+fn replay_one_fuzz_input() {
+    if let Some(path) = std::env::var_os(REPLAY_VAR) {
+        run_fuzz_body(Path::new(&path));
+    }
+}
+
+/// Runs one saved fuzz input in a child process (this test binary, running
+/// only [`replay_one_fuzz_input`]), so that an input that hangs or eats
+/// memory — as libFuzzer's timeouts and out-of-memory reports do — fails
+/// the test after [`REPLAY_DEADLINE`] instead of hanging the suite or the
+/// machine. The child's address space is capped at 4 GiB where `sh` can
+/// set it. `Err` says what went wrong.
+fn replay(path: &Path) -> Result<(), String> {
+    let exe = std::env::current_exe().unwrap();
+    let test_args = [
+        "replay_one_fuzz_input",
+        "--exact",
+        "--ignored",
+        "--nocapture",
+        "--test-threads=1",
+    ];
+    let mut cmd = if Path::new("/bin/sh").exists() {
+        let mut c = Command::new("/bin/sh");
+        c.arg("-c")
+            .arg(r#"ulimit -v 4194304 2>/dev/null; exec "$0" "$@""#)
+            .arg(&exe);
+        c
+    } else {
+        Command::new(&exe)
+    };
+    let mut child = cmd
+        .args(test_args)
+        .env(REPLAY_VAR, path)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Drain stderr on a thread, so a chatty child cannot block on a full pipe.
+    let mut stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = stderr.read_to_string(&mut text);
+        text
+    });
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if started.elapsed() > REPLAY_DEADLINE {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let text = reader.join().unwrap_or_default();
+    let tail: String = {
+        let lines: Vec<&str> = text.lines().collect();
+        lines[lines.len().saturating_sub(15)..].join("\n")
+    };
+    match status {
+        Some(s) if s.success() => Ok(()),
+        Some(s) => Err(format!("{}: failed ({s}):\n{tail}", path.display())),
+        None => Err(format!(
+            "{}: did not finish within {REPLAY_DEADLINE:?} (hang or runaway memory)\n{tail}",
+            path.display()
+        )),
+    }
+}
+
+fn fuzz_data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/fuzz")
+        .join(name)
+}
+
+/// Inputs with a test of their own below, left out of the sweep.
+const NAMED: [&str; 1] = ["bitmap-1.bin"];
+
+/// Found by the `bitmap` fuzz target (minimised by `cargo fuzz tmin`): a
+/// 9×7 bitmap whose first 15 pixels are ink, fit tolerance byte 0.
+/// `lines::fit::fit` never returns at `tolerance: 0.0` — which `FitParams`
+/// documents as valid — on a right-angle chain such as `(0,0) (1,0)
+/// (1,1)`: its split stack grows until memory runs out.
+#[test]
+fn fuzz_bitmap_1_fit_at_zero_tolerance_returns() {
+    if let Err(e) = replay(&fuzz_data("bitmap-1.bin")) {
+        panic!("{e}");
+    }
+}
+
+/// Every other input a fuzzer once crashed on, through the same code.
+#[test]
+fn fuzz_crash_inputs_do_not_panic() {
+    let dir = fuzz_data("");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return;
+    };
+    let mut paths: Vec<PathBuf> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            let name = p.file_name().unwrap().to_string_lossy();
+            name.ends_with(".bin") && !NAMED.contains(&name.as_ref())
+        })
+        .collect();
+    paths.sort();
+    let failures: Vec<String> = paths.iter().filter_map(|p| replay(p).err()).collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// The seed corpora of the fuzz targets, through the same code.
+#[test]
+fn fuzz_seeds_do_not_panic() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let mut n = 0;
+    for target in ["style", "regions", "photo", "bitmap"] {
+        let Ok(entries) = std::fs::read_dir(corpus.join(target)) else {
+            continue;
+        };
+        for entry in entries {
+            let path = entry.unwrap().path();
+            if !path
+                .file_name()
+                .is_some_and(|f| f.to_string_lossy().starts_with("seed-"))
+            {
+                continue;
+            }
+            let data = std::fs::read(&path).unwrap();
+            match target {
+                "style" => fuzz_bodies::style(&data),
+                "regions" => fuzz_bodies::regions(&data),
+                "photo" => fuzz_bodies::photo(&data),
+                _ => fuzz_bodies::bitmap(&data),
+            }
+            n += 1;
+        }
+    }
+    assert!(n > 0, "no seeds found under {}", corpus.display());
+}
