@@ -242,8 +242,9 @@ proptest! {
 /// `min_area`, shift, fit tolerance, corner angle) and the pixels, one bit
 /// each. Sides 0..=48; ink density from sparse to full.
 fn bitmap_input() -> impl Strategy<Value = Vec<u8>> {
-    // The tolerance byte (hdr[2]) is kept above 0 while bitmap-1 (fit never
-    // returns at tolerance 0) is open: a hang cannot be caught in-process.
+    // The tolerance byte (hdr[2]) stays above 0: tolerance 0 once made
+    // `fit` hang (bitmap-1), which is replayed below in a child process
+    // with a deadline; a hang here would stall the suite instead.
     let header =
         (any::<u8>(), any::<u8>(), 1u8..=255, any::<u8>()).prop_map(|(a, b, c, d)| [a, b, c, d]);
     (0u8..=48, 0u8..=48, header, 0u32..=8).prop_flat_map(|(w, h, hdr, density)| {
@@ -409,9 +410,9 @@ const NAMED: [&str; 1] = ["bitmap-1.bin"];
 
 /// Found by the `bitmap` fuzz target (minimised by `cargo fuzz tmin`): a
 /// 9×7 bitmap whose first 15 pixels are ink, fit tolerance byte 0.
-/// `lines::fit::fit` never returns at `tolerance: 0.0` — which `FitParams`
+/// `lines::fit::fit` never returned at `tolerance: 0.0` — which `FitParams`
 /// documents as valid — on a right-angle chain such as `(0,0) (1,0)
-/// (1,1)`: its split stack grows until memory runs out.
+/// (1,1)`: its split stack grew until memory ran out. See `fuzz/README.md`.
 #[test]
 fn fuzz_bitmap_1_fit_at_zero_tolerance_returns() {
     if let Err(e) = replay(&fuzz_data("bitmap-1.bin")) {

@@ -20,16 +20,6 @@ use linemorph::render::View;
 use linemorph::style::parse_style;
 use linemorph::style::Style;
 
-/// Whether the environment variable `LINEMORPH_FUZZ_SKIP_KNOWN` is set:
-/// the bodies then steer clear of the known, reported bugs listed in
-/// `fuzz/README.md`, so that a long campaign can find new ones instead of
-/// the same one over and over. Unset (the default, and in the tests), every
-/// input is run as it is.
-pub fn skip_known_bugs() -> bool {
-    static SKIP: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *SKIP.get_or_init(|| std::env::var_os("LINEMORPH_FUZZ_SKIP_KNOWN").is_some())
-}
-
 /// Style files: `parse_style` on arbitrary text (invalid UTF-8 replaced),
 /// resolving built-in parents only. Errors must render; a style that parses
 /// must survive its own `to_toml` round trip, as documented.
@@ -142,11 +132,7 @@ pub fn bitmap(data: &[u8]) {
     let min_area = data[2] as usize;
     let dx = (data[3] & 0x0f) as isize - 8;
     let dy = (data[3] >> 4) as isize - 8;
-    let mut tolerance = data[4] as f32 / 25.0; // 0..=10.2 px
-    if skip_known_bugs() {
-        // Known bug 1 (see README.md): `fit` never returns at tolerance 0.
-        tolerance = tolerance.max(0.04);
-    }
+    let tolerance = data[4] as f32 / 25.0; // 0..=10.2 px
     let corner_angle = data[5] as f32 * (180.0 / 255.0);
     let pixels = &data[HEADER..];
     let bit = |i: usize| pixels.get(i / 8).is_some_and(|b| b >> (i % 8) & 1 == 1);
