@@ -246,13 +246,7 @@ pub fn morph_scenes(
                     fit: moved_fit(&e.fixed, e.moved),
                     ..fixed.clone()
                 };
-                let (s0, s1) = if pass == 0 {
-                    (fixed, moved)
-                } else {
-                    (moved, fixed)
-                };
-                start.strokes.push(s0);
-                end.strokes.push(s1);
+                push_ends(pass, fixed, moved, &mut start.strokes, &mut end.strokes);
             }
         }
         for r in &src.regions {
@@ -261,6 +255,7 @@ pub fn morph_scenes(
                 end.regions.push(r.clone());
                 continue;
             }
+            // A one-sample piece of an outline draws nothing: it is dropped.
             let mut singles = Vec::new();
             let ends = move_chain(&r.samples, &r.fit, r.closed, ft, params, &mut singles);
             for e in ends {
@@ -275,13 +270,7 @@ pub fn morph_scenes(
                     fit: moved_fit(&e.fixed, e.moved),
                     ..fixed.clone()
                 };
-                let (r0, r1) = if pass == 0 {
-                    (fixed, moved)
-                } else {
-                    (moved, fixed)
-                };
-                start.regions.push(r0);
-                end.regions.push(r1);
+                push_ends(pass, fixed, moved, &mut start.regions, &mut end.regions);
             }
         }
         let mut dots: Vec<(SceneDot, SceneDot)> = src
@@ -301,19 +290,25 @@ pub fn morph_scenes(
             dots.push((SceneDot { window, at: p }, SceneDot { window, at: q }));
         }
         for (fixed, moved) in dots {
-            let (d0, d1) = if pass == 0 {
-                (fixed, moved)
-            } else {
-                (moved, fixed)
-            };
-            start.dots.push(d0);
-            end.dots.push(d1);
+            push_ends(pass, fixed, moved, &mut start.dots, &mut end.dots);
         }
         if pass == 0 {
             from_a = (start.strokes.len(), start.regions.len(), start.dots.len());
         }
     }
     Ok(ScenePair { start, end, from_a })
+}
+
+/// Appends one item's two ends: pass 0 moves A's items (fixed at the
+/// start), pass 1 brings B's (fixed at the end).
+fn push_ends<T>(pass: usize, fixed: T, moved: T, start: &mut Vec<T>, end: &mut Vec<T>) {
+    let (a, b) = if pass == 0 {
+        (fixed, moved)
+    } else {
+        (moved, fixed)
+    };
+    start.push(a);
+    end.push(b);
 }
 
 fn lerp_pt(a: Point, b: Point, t: f32) -> Point {
