@@ -48,6 +48,9 @@ pub enum Error {
     /// A regions file is malformed or does not fit the photo.
     #[error("bad regions file: {0}")]
     Regions(String),
+    /// An SVG input is malformed, exceeds a limit, or cannot be drawn.
+    #[error("{0}")]
+    Svg(String),
     /// Encoding an output image failed.
     #[error("cannot encode the image: {0}")]
     Encode(String),

@@ -3,13 +3,15 @@
 //! portraits by the Euclidean feature transform.
 //!
 //! The pipeline is a chain of pure functions over plain data; the module
-//! list follows the data flow: [`photo`] (decoding), [`raster`] (pixel
+//! list follows the data flow: [`photo`] (decoding), [`art`] (SVG line art
+//! as input), [`raster`] (pixel
 //! algorithms), [`face`] (where the five windows are), [`lines`] (skeletons
 //! into lines), [`portrait`] (the generator), [`render`] (pictures).
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod art;
 mod error;
 pub mod face;
 pub mod lines;
@@ -22,4 +24,4 @@ pub mod scene;
 pub mod stroke_morph;
 pub mod style;
 
-pub use error::Error;
+pub use error::{Error, Limit};

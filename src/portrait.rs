@@ -19,8 +19,8 @@ use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::styling::style_scene;
-use crate::scene::build_scene;
-use crate::style::Style;
+use crate::scene::{art_scene, build_scene, Scene};
+use crate::style::{BaseMode, Style};
 
 /// Where the Otsu histogram comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -226,17 +226,45 @@ pub fn portrait_drawing(
     style: &Style,
 ) -> (FlRec, Drawing) {
     let rec = lod.apply(&analysis.flrec);
-    let params = FitParams {
-        tolerance: style.fit.tolerance,
-        corner_angle: style.fit.corner_angle,
-    };
-    let scene = build_scene(
-        &analysis.two_tone,
-        &rec,
-        style.base.min_area as usize,
-        &params,
-        style.base.mode == crate::style::BaseMode::Outline,
-    );
+    let scene = portrait_scene(analysis, &rec, style);
     let drawing = style_scene(&scene, style);
     (rec, drawing)
+}
+
+/// The unstyled scene of an analysis whose record `rec` is already filtered
+/// by level of detail, fitted and traced as `style` asks.
+pub fn portrait_scene(analysis: &Analysis, rec: &FlRec, style: &Style) -> Scene {
+    build_scene(
+        &analysis.two_tone,
+        rec,
+        style.base.min_area as usize,
+        &fit_params(style),
+        style.base.mode == BaseMode::Outline,
+    )
+}
+
+/// Rendered line art's ink: pixels at least a quarter covered
+/// (`luma <= 191` on white). A one-pixel line that falls between two pixel
+/// rows covers each by half, so a mid-grey threshold would break it into
+/// dashes; at a quarter every column of such a line keeps a pixel.
+pub const ART_THRESHOLD: u8 = 191;
+
+/// The unstyled scene of line art rendered on white (its luma): its fills
+/// and its lines as [`art_scene`] splits them, fitted as `style` asks.
+/// Cost: O(pixels) plus the fits.
+pub fn line_art_scene(luma: &GrayImage, style: &Style) -> Scene {
+    art_scene(
+        &two_tone(luma, ART_THRESHOLD),
+        style.base.min_area as usize,
+        &fit_params(style),
+        style.base.mode == BaseMode::Outline,
+    )
+}
+
+/// The fit a style asks for.
+pub fn fit_params(style: &Style) -> FitParams {
+    FitParams {
+        tolerance: style.fit.tolerance,
+        corner_angle: style.fit.corner_angle,
+    }
 }

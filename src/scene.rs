@@ -7,13 +7,17 @@ use crate::lines::bezier::{Cubic, Point};
 use crate::lines::fit::{fit, Fit, FitParams};
 use crate::lines::outline::trace_outlines;
 use crate::lines::FlRec;
+use crate::lines::track::{chain_length, track};
+use crate::raster::dt::feature_transform;
+use crate::raster::thin::thin;
 use crate::raster::Bitmap;
 
 /// One detail stroke: a tracked line fitted with cubic Béziers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stroke {
-    /// The window it came from.
-    pub window: WindowName,
+    /// The face window it came from; `None` for a line of line art, which
+    /// belongs to no window and is always drawn.
+    pub window: Option<WindowName>,
     /// Its length in photo pixels (from the record).
     pub length: f32,
     /// Whether it is a closed loop.
@@ -28,8 +32,8 @@ pub struct Stroke {
 /// A dot (freckle), photo pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneDot {
-    /// The window it came from.
-    pub window: WindowName,
+    /// The face window it came from; `None` for line art.
+    pub window: Option<WindowName>,
     /// Centre, photo pixels.
     pub at: Point,
 }
@@ -84,7 +88,7 @@ pub fn build_scene(
             let samples: Vec<Point> = l.points.iter().map(|p| [p[0] + c, p[1] + c]).collect();
             let f = fit(&samples, l.closed, params);
             Stroke {
-                window: l.window,
+                window: Some(l.window),
                 length: l.length,
                 closed: l.closed,
                 samples,
@@ -96,10 +100,28 @@ pub fn build_scene(
         .dots
         .iter()
         .map(|d| SceneDot {
-            window: d.window,
+            window: Some(d.window),
             at: [d.x + c, d.y + c],
         })
         .collect();
+    let regions = fitted_regions(two_tone, min_area, params, open_at_border);
+    Scene {
+        width: rec.width,
+        height: rec.height,
+        regions,
+        strokes,
+        dots,
+    }
+}
+
+/// The two-tone regions of at least `min_area` pixels, traced and fitted;
+/// with `open_at_border`, cut where they run along the image border.
+fn fitted_regions(
+    two_tone: &Bitmap,
+    min_area: usize,
+    params: &FitParams,
+    open_at_border: bool,
+) -> Vec<Region> {
     let (w, h) = (two_tone.width() as f32, two_tone.height() as f32);
     let on_border = |p: &Point| p[0] <= 0.0 || p[1] <= 0.0 || p[0] >= w || p[1] >= h;
     let mut regions = Vec::new();
@@ -132,10 +154,74 @@ pub fn build_scene(
             }
         }
     }
+    regions
+}
+
+/// How wide a line of line art may be before it counts as a filled area:
+/// ink more than this many pixels from paper is the core of a fill. Lines
+/// up to twice as wide (5 px) are drawn as strokes.
+pub const ART_LINE_RADIUS: f32 = 2.5;
+
+/// The scene of line art (ink on paper, as rendered from an SVG drawing):
+/// filled areas (ink deeper than [`ART_LINE_RADIUS`] and what lies within
+/// that radius of it, an opening) become regions, and the rest, the lines,
+/// are thinned, tracked and fitted into strokes that belong to no window.
+/// Slivers the opening leaves at a fill's corners (chains shorter than two
+/// radii, dots beside a fill) are dropped. Cost: two exact distance
+/// transforms, thinning and tracing, O(pixels), plus the fits.
+pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_border: bool) -> Scene {
+    let (w, h) = (ink.width(), ink.height());
+    let r2 = ART_LINE_RADIUS * ART_LINE_RADIUS;
+    let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
+    let core = match feature_transform(&paper) {
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 > r2),
+        Err(_) => ink.clone(), // no paper at all: everything is fill
+    };
+    // Distances to the core: a pixel is part of a fill within one pixel more
+    // than the radius, so a fill's anti-aliased rim stays with it.
+    let to_core = feature_transform(&core).ok();
+    let core_dist2 = |x: usize, y: usize| to_core.as_ref().map_or(u32::MAX, |ft| ft.dist2(x, y));
+    let grow2 = (ART_LINE_RADIUS + 1.0) * (ART_LINE_RADIUS + 1.0);
+    let solid = Bitmap::from_fn(w, h, |x, y| {
+        ink.get(x, y) && (core_dist2(x, y) as f32) <= grow2
+    });
+    let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
+    let tracks = track(&thin(&lines));
+    let centre = |(x, y): (u32, u32)| [x as f32 + 0.5, y as f32 + 0.5];
+    let min_len = 2.0 * ART_LINE_RADIUS as f64;
+    let strokes = tracks
+        .lines
+        .into_iter()
+        .filter_map(|chain| {
+            let length = chain_length(&chain.points, chain.closed);
+            if length < min_len {
+                return None;
+            }
+            let samples: Vec<Point> = chain.points.iter().map(|&p| centre(p)).collect();
+            let fit = fit(&samples, chain.closed, params);
+            Some(Stroke {
+                window: None,
+                length: length as f32,
+                closed: chain.closed,
+                samples,
+                fit,
+            })
+        })
+        .collect();
+    let near2 = (ART_LINE_RADIUS + 2.0) * (ART_LINE_RADIUS + 2.0);
+    let dots = tracks
+        .dots
+        .into_iter()
+        .filter(|&(x, y)| core_dist2(x as usize, y as usize) as f32 > near2)
+        .map(|p| SceneDot {
+            window: None,
+            at: centre(p),
+        })
+        .collect();
     Scene {
-        width: rec.width,
-        height: rec.height,
-        regions,
+        width: w as u32,
+        height: h as u32,
+        regions: fitted_regions(&solid, min_area, params, open_at_border),
         strokes,
         dots,
     }
@@ -173,4 +259,57 @@ fn border_cuts(points: &[Point], on_border: impl Fn(&Point) -> bool) -> Option<V
 /// The cubic segments of every region, one closed chain each.
 pub fn region_cubics(scene: &Scene) -> impl Iterator<Item = &[Cubic]> {
     scene.regions.iter().map(|r| r.fit.segments.as_slice())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> FitParams {
+        FitParams {
+            tolerance: 0.8,
+            corner_angle: 60.0,
+        }
+    }
+
+    #[test]
+    fn line_art_splits_into_strokes_fills_and_dots() {
+        // A 3 px wide horizontal line, a 20×20 filled square, one speck.
+        let ink = Bitmap::from_fn(100, 60, |x, y| {
+            ((10..70).contains(&x) && (9..12).contains(&y))
+                || ((70..90).contains(&x) && (30..50).contains(&y))
+                || (x == 20 && y == 40)
+        });
+        let s = art_scene(&ink, 4, &params(), false);
+        assert_eq!(s.strokes.len(), 1, "{:?}", s.strokes.len());
+        let st = &s.strokes[0];
+        assert!(st.window.is_none() && !st.closed);
+        assert!((55.0..=61.0).contains(&st.length), "length {}", st.length);
+        assert!(st.samples.iter().all(|p| (p[1] - 10.5).abs() <= 1.0));
+        assert_eq!(s.regions.len(), 1);
+        let xs = s.regions[0].samples.iter().map(|p| p[0]);
+        let (lo, hi) = xs.fold((f32::MAX, f32::MIN), |(a, b), x| (a.min(x), b.max(x)));
+        assert!(lo >= 69.0 && hi <= 91.0, "{lo}..{hi}");
+        assert_eq!(s.dots.len(), 1);
+        assert_eq!(s.dots[0].at, [20.5, 40.5]);
+    }
+
+    #[test]
+    fn line_art_of_only_lines_or_only_ink_is_handled() {
+        let ring = Bitmap::from_fn(40, 40, |x, y| {
+            let d = ((x as f32 - 20.0).powi(2) + (y as f32 - 20.0).powi(2)).sqrt();
+            (11.0..13.0).contains(&d)
+        });
+        let s = art_scene(&ring, 4, &params(), false);
+        assert!(s.regions.is_empty());
+        assert_eq!(s.strokes.len(), 1);
+        assert!(s.strokes[0].closed);
+        let all = Bitmap::from_fn(40, 40, |_, _| true);
+        let s = art_scene(&all, 4, &params(), false);
+        assert!(s.strokes.is_empty() && s.dots.is_empty());
+        assert_eq!(s.regions.len(), 1);
+        let none = Bitmap::new(40, 40);
+        let s = art_scene(&none, 4, &params(), false);
+        assert!(s.strokes.is_empty() && s.regions.is_empty() && s.dots.is_empty());
+    }
 }

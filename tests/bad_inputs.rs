@@ -929,3 +929,167 @@ fn the_same_inputs_give_byte_identical_outputs() {
         );
     }
 }
+
+// SVG line art as input
+
+/// Writes `text` as `name` in `dir`, returning the name.
+fn put<'a>(dir: &Path, name: &'a str, text: &str) -> &'a str {
+    std::fs::write(dir.join(name), text).unwrap();
+    name
+}
+
+#[test]
+fn svg_that_is_malformed() {
+    let dir = scratch("svg-malformed");
+    let f = put(&dir, "broken.svg", r#"<svg xmlns="http://www.w3.org/2000/svg"><g></svg>"#);
+    portrait_refused(&dir, os(f), 1, &["not well-formed XML", "at 1:44"]);
+    let f = put(&dir, "page.svg", "<html><body/></html>");
+    portrait_refused(&dir, os(f), 1, &["root element is <html>, not <svg>"]);
+    let f = put(&dir, "nosize.svg", r#"<svg xmlns="http://www.w3.org/2000/svg" width="0" height="10"/>"#);
+    portrait_refused(&dir, os(f), 1, &["no usable size"]);
+    // Sniffed by content under a photo's name, and refused as SVG.
+    let f = put(&dir, "drawing.png", "  <svg");
+    portrait_refused(&dir, os(f), 1, &["not well-formed XML"]);
+}
+
+#[test]
+fn svg_nested_10000_deep() {
+    let dir = scratch("svg-deep");
+    let n = 10_000;
+    let text = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">{}<rect width="9" height="9"/>{}</svg>"#,
+        "<g>".repeat(n),
+        "</g>".repeat(n)
+    );
+    let f = put(&dir, "deep.svg", &text);
+    portrait_refused(&dir, os(f), 1, &["nests elements more than 256 deep"]);
+    let line = refused(
+        &dir,
+        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-depth"), os("100")],
+        1,
+        "deep.svg: ",
+        &["more than 100 deep"],
+    );
+    assert!(line.contains("--max-svg-depth"), "{line}");
+}
+
+#[test]
+fn svg_over_the_size_and_node_limits() {
+    let dir = scratch("svg-limits");
+    let rects = "<rect width=\"1\" height=\"1\"/>".repeat(2000);
+    let text = format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">{rects}</svg>"#);
+    let f = put(&dir, "many.svg", &text);
+    refused(
+        &dir,
+        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-nodes"), os("1000")],
+        1,
+        "many.svg: ",
+        &["more than 1000 XML nodes", "--max-svg-nodes"],
+    );
+    let big = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><!--{}--></svg>"#,
+        "x".repeat(1 << 20)
+    );
+    let f = put(&dir, "big.svg", &big);
+    refused(
+        &dir,
+        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-size"), os("1")],
+        1,
+        "big.svg: ",
+        &["larger than the limit of 1 MiB", "--max-svg-size"],
+    );
+    let f = put(
+        &dir,
+        "huge.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="100000" height="100000"/>"#,
+    );
+    portrait_refused(&dir, os(f), 1, &["100000×100000", "longest side accepted is 16384"]);
+    let f = put(&dir, "tiny.svg", r#"<svg xmlns="http://www.w3.org/2000/svg" width="8" height="8"/>"#);
+    portrait_refused(&dir, os(f), 1, &["at least 32×32"]);
+    let f = put(
+        &dir,
+        "dtd.svg",
+        r#"<!DOCTYPE svg [<!ENTITY a "aaaaaaaaaa"><!ENTITY b "&a;&a;&a;&a;">]><svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><text>&b;</text></svg>"#,
+    );
+    portrait_refused(&dir, os(f), 1, &["DTD", "remove it"]);
+}
+
+#[test]
+fn svg_that_references_an_external_file() {
+    // The linked image is a black square over the whole drawing: were it
+    // read, the portrait would be solid ink. It is not read, a warning says
+    // so, and the portrait of the one thin line in the drawing is made.
+    let dir = scratch("svg-external");
+    let black = image::RgbImage::from_pixel(64, 64, image::Rgb([0, 0, 0]));
+    write_png(&dir.join("black.png"), &black);
+    let abs = dir.join("black.png");
+    let text = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="64" height="64">
+             <image width="64" height="64" xlink:href="black.png"/>
+             <image width="64" height="64" href="{}"/>
+             <image width="64" height="64" href="https://example.com/x.png"/>
+             <path d="M8 32H56" stroke="black" stroke-width="2"/></svg>"#,
+        abs.display()
+    );
+    put(&dir, "linked.svg", &text);
+    let out = run(&dir, &[os("portrait"), os("linked.svg"), os("-o"), os("out.png")]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    check_stderr(
+        &out.stderr,
+        "linked.svg: warning: ",
+        &["3 <image> elements not drawn", "not read"],
+    );
+    let png = std::fs::read(dir.join("out.png")).unwrap();
+    let dark = dark_fraction(&png);
+    assert!(dark > 0.0 && dark < 0.1, "dark fraction {dark}");
+}
+
+#[test]
+fn a_second_output_that_cannot_be_written_leaves_the_first_untouched() {
+    // The record's path is a folder: found only when it is written, after
+    // the portrait is ready. Neither output may change.
+    let dir = scratch("staged");
+    std::fs::create_dir(dir.join("taken")).unwrap();
+    let photo = sample("woman_smile.png");
+    let p = photo.as_os_str();
+    refused(
+        &dir,
+        &[os("portrait"), p, os("-o"), os("out.svg"), os("--flrec"), os("taken")],
+        1,
+        "taken: ",
+        &["cannot write"],
+    );
+    refused(
+        &dir,
+        &[os("regions"), p, os("-o"), os("out.png"), os("--json"), os("taken")],
+        1,
+        "taken: ",
+        &["cannot write"],
+    );
+    refused(
+        &dir,
+        &[
+            os("animate"),
+            p,
+            p,
+            os("-k"),
+            os("2"),
+            os("-o"),
+            os("out.gif"),
+            os("--correspondences"),
+            os("taken"),
+        ],
+        1,
+        "taken: ",
+        &["cannot write"],
+    );
+    // Two outputs naming one file are refused before any work.
+    refused(
+        &dir,
+        &[os("portrait"), p, os("-o"), os("out.svg"), os("--flrec"), os("./out.svg")],
+        2,
+        "./out.svg: ",
+        &["two outputs name the same file"],
+    );
+}

@@ -3,6 +3,7 @@
 //! as a module) and a crash found by a fuzzer becomes a regression test.
 //! Each panics exactly when its fuzz target would report a crash.
 
+use linemorph::art::{render_svg, SvgLimits};
 use linemorph::face::{layout_from_face, Rect};
 use linemorph::face::{parse_regions, regions_json};
 use linemorph::lines::fit::{fit, FitParams};
@@ -10,11 +11,12 @@ use linemorph::lines::outline::trace_outlines;
 use linemorph::lines::track::track;
 use linemorph::morph::correspondences;
 use linemorph::photo::{decode, DecodeLimits};
-use linemorph::portrait::{analyze, portrait_drawing, style_lod, AnalysisOptions};
+use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod, AnalysisOptions};
 use linemorph::raster::dt::{feature_transform_metric, Metric};
 use linemorph::raster::luma::luma;
 use linemorph::raster::thin::thin;
 use linemorph::raster::Bitmap;
+use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
 use linemorph::render::View;
 use linemorph::style::parse_style;
@@ -106,6 +108,34 @@ pub fn photo(data: &[u8]) {
         "SVG starts with {:?}",
         &svg[..svg.len().min(40)]
     );
+}
+
+/// SVG line art: `art::render_svg` on arbitrary bytes under small limits
+/// (64 KiB, 4096 nodes, depth 64, 256 pixels a side); a drawing that renders
+/// goes through the line-art scene, every built-in style, and back to SVG.
+/// The rendered size must be within the limits.
+pub fn svg(data: &[u8]) {
+    let limits = SvgLimits {
+        max_bytes: 64 << 10,
+        max_nodes: 4096,
+        max_depth: 64,
+    };
+    let size = DecodeLimits {
+        max_side: 256,
+        ..DecodeLimits::default()
+    };
+    let Ok(art) = render_svg(data, &limits, &size) else {
+        return;
+    };
+    let (w, h) = art.rgb.dimensions();
+    assert!((32..=256).contains(&w) && (32..=256).contains(&h), "{w}×{h}");
+    let gray = luma(&art.rgb);
+    for name in ["line-drawing", "pen-and-ink", "two-tone"] {
+        let style = linemorph::style::builtin(name).expect("built-in style");
+        let drawing = style_scene(&line_art_scene(&gray, &style), &style);
+        let svg = to_svg(&drawing, View::whole(w, h));
+        assert!(svg.starts_with("<svg"));
+    }
 }
 
 /// Largest side of the `bitmap` target's bitmap, pixels.

@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 
 use linemorph::face::{align_to, is_aligned, layout_from_face, refine_eyes};
-use linemorph::lines::fit::FitParams;
 use linemorph::morph::{correspondences, frame_bilevel, frame_grey};
-use linemorph::portrait::{analyze, style_lod, AnalysisOptions};
+use linemorph::portrait::{
+    analyze, fit_params, line_art_scene, portrait_scene, style_lod, AnalysisOptions,
+};
 use linemorph::raster::dt::Metric;
 use linemorph::raster::luma::luma;
 use linemorph::raster::{Bitmap, GrayF};
@@ -19,12 +20,12 @@ use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use linemorph::render::styling::style_scene;
 use linemorph::render::View;
-use linemorph::scene::{build_scene, Scene};
+use linemorph::scene::Scene;
 use linemorph::stroke_morph::{lerp_scene, morph_scenes, RegionMotion, ScenePair};
 use linemorph::style::{BaseMode, Style};
 
 use super::input::{load_with, LimitArgs, LoadedPhoto, PhotoArgs};
-use super::output::{check_not_input, png_bytes, write_atomic, AtomicFile, FrameFolder};
+use super::output::{check_distinct, check_not_input, png_bytes, AtomicFile, FrameFolder, Staged};
 use super::style::load_style;
 use super::CliError;
 
@@ -64,9 +65,9 @@ enum MetricArg {
 /// Arguments of `linemorph animate`.
 #[derive(Args, Debug)]
 pub struct AnimateArgs {
-    /// The first photo (expression A).
+    /// The first photo (expression A), or a line drawing (SVG).
     a: PathBuf,
-    /// The second photo (expression B) of the same person.
+    /// The second photo (expression B) of the same person, or a line drawing (SVG).
     b: PathBuf,
     /// Output: OUT.svg (animated SVG), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
@@ -164,23 +165,17 @@ fn aligned(a: &LoadedPhoto, b: LoadedPhoto) -> LoadedPhoto {
         rgb,
         luma: y,
         layout,
+        art: b.art,
     }
 }
 
 fn scene_of(photo: &LoadedPhoto, style: &Style) -> Scene {
+    if photo.art {
+        return line_art_scene(&photo.luma, style);
+    }
     let analysis = analyze(&photo.luma, &photo.layout, &AnalysisOptions::default());
     let rec = style_lod(photo.layout.face.w as f32, style).apply(&analysis.flrec);
-    let params = FitParams {
-        tolerance: style.fit.tolerance,
-        corner_angle: style.fit.corner_angle,
-    };
-    build_scene(
-        &analysis.two_tone,
-        &rec,
-        style.base.min_area as usize,
-        &params,
-        style.base.mode == BaseMode::Outline,
-    )
+    portrait_scene(&analysis, &rec, style)
 }
 
 /// Which items of one kind a part of the animation takes.
@@ -342,6 +337,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
     check_not_input(&a.output, &[a.a.as_path(), a.b.as_path()])?;
     if let Some(c) = &a.correspondences {
         check_not_input(c, &[a.a.as_path(), a.b.as_path()])?;
+        check_distinct(&[&a.output, c])?;
     }
     let style = load_style(&a.style)?;
     let pa = load_with(
@@ -350,7 +346,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             face: None,
             regions: None,
         },
-        a.limits.decode_limits(),
+        a.limits.input_limits(),
     )?;
     let pb = load_with(
         &PhotoArgs {
@@ -358,7 +354,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             face: None,
             regions: None,
         },
-        a.limits.decode_limits(),
+        a.limits.input_limits(),
     )?;
     let pb = if a.no_align {
         if pb.rgb.dimensions() != pa.rgb.dimensions() {
@@ -404,13 +400,17 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             }))
         };
         let c = correspondences(&ink_of(&sa)?, &ink_of(&sb)?, metric).map_err(morph_err)?;
-        if let Some(path) = &a.correspondences {
-            write_atomic(path, c.to_json().as_bytes())?;
-        }
         Some(c)
     } else {
         None
     };
+
+    // The correspondences are written beside the animation and renamed into
+    // place with it.
+    let mut staged = Staged::default();
+    if let (Some(path), Some(c)) = (&a.correspondences, &pixel_corr) {
+        staged.add(path, c.to_json().as_bytes())?;
+    }
 
     let ts = frame_ts(a.k, a.repeat);
     let timing = Timing {
@@ -421,10 +421,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             RepeatArg::Pingpong => RepeatMode::PingPong,
         },
     };
-    let params = FitParams {
-        tolerance: style.fit.tolerance,
-        corner_angle: style.fit.corner_angle,
-    };
+    let params = fit_params(&style);
     let motion = match style.base.mode {
         BaseMode::Outline | BaseMode::None => RegionMotion::Move,
         BaseMode::Fill | BaseMode::Hatch => RegionMotion::Fade,
@@ -502,7 +499,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
                 let title = format!("{} → {}", name(&a.a), name(&a.b));
                 player_html(&title, &svg, timing.seconds, repeat)
             };
-            write_atomic(&a.output, text.as_bytes())?;
+            staged.add(&a.output, text.as_bytes())?;
         }
         Kind::Gif => {
             let gw = u16::try_from(w)
@@ -536,7 +533,7 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
                 std::io::Write::flush(&mut out)
                     .map_err(|e| CliError::io(&a.output, format!("cannot write: {e}")))?;
             }
-            file.commit()?;
+            staged.add_file(file);
         }
         Kind::Frames => {
             let folder = FrameFolder::create(&a.output)?;
@@ -544,8 +541,10 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
             for (i, &t) in ts.iter().enumerate() {
                 folder.write(&format!("frame_{i:0digits$}.png"), &png_bytes(&frame(t)?)?)?;
             }
+            // A folder cannot be staged like a file: the frames go into
+            // place first, then the correspondences.
             folder.commit()?;
         }
     }
-    Ok(())
+    staged.commit()
 }

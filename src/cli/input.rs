@@ -11,6 +11,7 @@ use image::{GrayImage, RgbImage};
 use linemorph::face::WindowName;
 use linemorph::face::{detect_face, layout_from_face, parse_regions, refine_eyes, Layout, Rect};
 use linemorph::lines::LevelOfDetail;
+use linemorph::art::{looks_like_svg, render_svg, SvgLimits};
 use linemorph::photo::{decode, DecodeLimits, Limit};
 use linemorph::portrait::{AnalysisOptions, ThresholdSource};
 use linemorph::raster::edges::{EdgeOperator, EdgeParams};
@@ -29,13 +30,14 @@ pub enum ThresholdFrom {
 
 /// The photo and how to find the face in it.
 ///
-/// On the command line it also takes the decoding limits ([`LimitArgs`]:
-/// `--max-pixels`, `--max-side`, `--max-alloc`); they are not fields, so a
+/// On the command line it also takes the input limits ([`LimitArgs`]:
+/// `--max-pixels`, `--max-side`, `--max-alloc` and the `--max-svg-*`
+/// flags); they are not fields, so a
 /// command can still build `PhotoArgs { photo, face: None, regions: None }`
 /// itself. Parsing them records them for [`load`] (see [`current_limits`]).
 #[derive(Debug, Clone)]
 pub struct PhotoArgs {
-    /// The photograph (JPEG or PNG).
+    /// The photograph (JPEG or PNG), or SVG line art.
     pub photo: PathBuf,
     /// The face box in photo pixels, instead of automatic detection.
     pub face: Option<Rect>,
@@ -46,7 +48,7 @@ pub struct PhotoArgs {
 /// What `PhotoArgs` reads from the command line: its fields and the limits.
 #[derive(Args, Debug, Clone)]
 struct PhotoFlags {
-    /// The photograph (JPEG or PNG).
+    /// The photograph (JPEG or PNG), or a line drawing (SVG) to restyle.
     photo: PathBuf,
     /// The face box in photo pixels, instead of automatic detection.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
@@ -65,7 +67,7 @@ impl clap::FromArgMatches for PhotoArgs {
 
     fn from_arg_matches_mut(m: &mut clap::ArgMatches) -> Result<Self, clap::Error> {
         let f = PhotoFlags::from_arg_matches_mut(m)?;
-        set_limits(f.limits.decode_limits());
+        set_limits(f.limits.input_limits());
         Ok(PhotoArgs {
             photo: f.photo,
             face: f.face,
@@ -103,16 +105,16 @@ fn saved_heading(cmd: &clap::Command) -> Option<&'static str> {
         .map(|h| &*Box::leak(h.to_string().into_boxed_str()))
 }
 
-/// The decoding limits, checked from the photo's header before any pixel is
-/// decoded.
+/// The input limits: for photos, checked from the header before any pixel
+/// is decoded; for SVG line art, checked before it is converted or drawn.
 #[derive(Args, Debug, Clone, Copy, PartialEq, Eq)]
 #[command(next_help_heading = "Limits")]
 pub struct LimitArgs {
-    /// Refuse photos of more than N pixels (width × height), before decoding.
+    /// Refuse photos (and SVG drawings) of more than N pixels (width × height), before decoding.
     #[arg(long, value_name = "N", default_value_t = DecodeLimits::DEFAULT.max_pixels,
           value_parser = parse_positive::<u64>)]
     pub max_pixels: u64,
-    /// Refuse photos wider or taller than PX pixels, before decoding.
+    /// Refuse photos (and SVG drawings) wider or taller than PX pixels, before decoding.
     #[arg(long, value_name = "PX", default_value_t = DecodeLimits::DEFAULT.max_side,
           value_parser = parse_positive::<u32>)]
     pub max_side: u32,
@@ -120,40 +122,71 @@ pub struct LimitArgs {
     #[arg(long, value_name = "MB", default_value_t = DecodeLimits::DEFAULT.max_alloc >> 20,
           value_parser = parse_positive::<u64>)]
     pub max_alloc: u64,
+    /// Refuse SVG files larger than MB MiB.
+    #[arg(long, value_name = "MB", default_value_t = SvgLimits::DEFAULT.max_bytes >> 20,
+          value_parser = parse_positive::<u64>)]
+    pub max_svg_size: u64,
+    /// Refuse SVG files of more than N XML nodes.
+    #[arg(long, value_name = "N", default_value_t = SvgLimits::DEFAULT.max_nodes,
+          value_parser = parse_positive::<u32>)]
+    pub max_svg_nodes: u32,
+    /// Refuse SVG files that nest elements more than N deep.
+    #[arg(long, value_name = "N", default_value_t = SvgLimits::DEFAULT.max_depth,
+          value_parser = parse_positive::<u32>)]
+    pub max_svg_depth: u32,
 }
 
 impl Default for LimitArgs {
     fn default() -> Self {
-        let d = DecodeLimits::DEFAULT;
+        let (d, s) = (DecodeLimits::DEFAULT, SvgLimits::DEFAULT);
         LimitArgs {
             max_pixels: d.max_pixels,
             max_side: d.max_side,
             max_alloc: d.max_alloc >> 20,
+            max_svg_size: s.max_bytes >> 20,
+            max_svg_nodes: s.max_nodes,
+            max_svg_depth: s.max_depth,
         }
     }
 }
 
+/// Every limit on reading an input: photos and SVG line art.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InputLimits {
+    /// Photo decoding, and the rendered size of SVG line art.
+    pub decode: DecodeLimits,
+    /// SVG documents.
+    pub svg: SvgLimits,
+}
+
 impl LimitArgs {
     /// The library's limits these flags describe.
-    pub fn decode_limits(&self) -> DecodeLimits {
-        DecodeLimits {
-            max_side: self.max_side,
-            max_pixels: self.max_pixels,
-            max_alloc: self.max_alloc.saturating_mul(1 << 20),
+    pub fn input_limits(&self) -> InputLimits {
+        InputLimits {
+            decode: DecodeLimits {
+                max_side: self.max_side,
+                max_pixels: self.max_pixels,
+                max_alloc: self.max_alloc.saturating_mul(1 << 20),
+            },
+            svg: SvgLimits {
+                max_bytes: self.max_svg_size.saturating_mul(1 << 20),
+                max_nodes: self.max_svg_nodes,
+                max_depth: self.max_svg_depth,
+            },
         }
     }
 }
 
 /// The limits given on the command line, if a command took them.
-static LIMITS: Mutex<Option<DecodeLimits>> = Mutex::new(None);
+static LIMITS: Mutex<Option<InputLimits>> = Mutex::new(None);
 
-fn set_limits(l: DecodeLimits) {
+fn set_limits(l: InputLimits) {
     *LIMITS.lock().unwrap_or_else(|e| e.into_inner()) = Some(l);
 }
 
-/// The decoding limits in force: those of the command line when the
-/// command takes them (`portrait`, `regions`, `edges`), else the defaults.
-pub fn current_limits() -> DecodeLimits {
+/// The input limits in force: those of the command line when the command
+/// takes them (`portrait`, `regions`, `edges`), else the defaults.
+pub fn current_limits() -> InputLimits {
     LIMITS
         .lock()
         .unwrap_or_else(|e| e.into_inner())
@@ -282,26 +315,38 @@ fn parse_window_length(s: &str) -> Result<(WindowName, f32), String> {
     Ok((name, px))
 }
 
-/// A decoded photo with its luma and face layout.
+/// A decoded photo (or rendered line art) with its luma and face layout.
 pub struct LoadedPhoto {
-    /// The photo, EXIF-oriented.
+    /// The photo, EXIF-oriented; or the SVG drawing rendered on white.
     pub rgb: RgbImage,
     /// Its BT.601 luma.
     pub luma: GrayImage,
     /// The face box and the five windows.
     pub layout: Layout,
+    /// Whether it is line art read from SVG (its ink is the drawing).
+    pub art: bool,
+}
+
+/// Whether a path names an SVG file by its extension.
+fn is_svg_name(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
 }
 
 /// Reads and decodes a photo file under the limits in force.
 #[allow(dead_code)] // for a command that needs the photo without its layout
 pub fn read_photo(path: &Path) -> Result<RgbImage, CliError> {
-    read_photo_with(path, current_limits())
+    read_input(path, current_limits()).map(|(rgb, _)| rgb)
 }
 
-/// Reads and decodes a photo file: a file larger than the allocation limit
-/// is refused without being read whole, and the decoder's limits are
-/// checked from the image header.
-pub fn read_photo_with(path: &Path, limits: DecodeLimits) -> Result<RgbImage, CliError> {
+/// Reads an input file: a photo (JPEG, PNG), or SVG line art (by its `.svg`
+/// name or its content) rendered on white. A file larger than its limit is
+/// refused without being read whole; a photo's decoder limits are checked
+/// from its header, an SVG's before it is converted. What an SVG drawing
+/// leaves out (images, text) is reported as warnings. Returns the image and
+/// whether it is line art.
+pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), CliError> {
     let cannot = |e: std::io::Error| CliError::io(path, format!("cannot read: {e}"));
     let file = std::fs::File::open(path).map_err(cannot)?;
     if file.metadata().map_err(cannot)?.is_dir() {
@@ -310,35 +355,75 @@ pub fn read_photo_with(path: &Path, limits: DecodeLimits) -> Result<RgbImage, Cl
             "cannot read: it is a folder, not a photo".into(),
         ));
     }
+    let by_name = is_svg_name(path);
+    let cap = if by_name {
+        limits.svg.max_bytes
+    } else {
+        limits.decode.max_alloc.max(limits.svg.max_bytes)
+    };
     let mut bytes = Vec::new();
-    file.take(limits.max_alloc.saturating_add(1))
+    file.take(cap.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(cannot)?;
-    if bytes.len() as u64 > limits.max_alloc {
+    let flag_hint = |flag: &str| {
+        if limits_are_flags() {
+            format!(" (raise it with {flag})")
+        } else {
+            String::new()
+        }
+    };
+    if by_name || looks_like_svg(&bytes) {
+        if bytes.len() as u64 > limits.svg.max_bytes {
+            return Err(CliError::io(
+                path,
+                format!(
+                    "the SVG file is larger than the limit of {} MiB{}",
+                    limits.svg.max_bytes >> 20,
+                    flag_hint("--max-svg-size MB")
+                ),
+            ));
+        }
+        let art = render_svg(&bytes, &limits.svg, &limits.decode).map_err(|e| {
+            let msg = e.to_string();
+            let hint = if msg.contains("XML nodes") {
+                flag_hint("--max-svg-nodes N")
+            } else if msg.contains("deep") {
+                flag_hint("--max-svg-depth N")
+            } else {
+                size_hint(&e, &flag_hint)
+            };
+            CliError::io(path, format!("{msg}{hint}"))
+        })?;
+        for note in &art.notes {
+            eprintln!("linemorph: {}: warning: {note}", path.display());
+        }
+        return Ok((art.rgb, true));
+    }
+    if bytes.len() as u64 > limits.decode.max_alloc {
         return Err(CliError::io(
             path,
             format!(
                 "the file is larger than the allocation limit of {} MiB{}",
-                limits.max_alloc >> 20,
-                if limits_are_flags() {
-                    " (raise it with --max-alloc MB)"
-                } else {
-                    ""
-                }
+                limits.decode.max_alloc >> 20,
+                flag_hint("--max-alloc MB")
             ),
         ));
     }
-    decode(&bytes, limits).map_err(|e| {
-        let hint = match &e {
-            linemorph::Error::TooLarge { limit, .. } if limits_are_flags() => match limit {
-                Limit::Side { .. } => " (raise it with --max-side PX)",
-                Limit::Pixels { .. } => " (raise it with --max-pixels N)",
-                Limit::Alloc { .. } => " (raise it with --max-alloc MB)",
-            },
-            _ => "",
-        };
-        CliError::io(path, format!("{e}{hint}"))
-    })
+    decode(&bytes, limits.decode)
+        .map(|rgb| (rgb, false))
+        .map_err(|e| CliError::io(path, format!("{e}{}", size_hint(&e, &flag_hint))))
+}
+
+/// The flag that raises the size limit an image exceeded, if any.
+fn size_hint(e: &linemorph::Error, flag_hint: &dyn Fn(&str) -> String) -> String {
+    match e {
+        linemorph::Error::TooLarge { limit, .. } => match limit {
+            Limit::Side { .. } => flag_hint("--max-side PX"),
+            Limit::Pixels { .. } => flag_hint("--max-pixels N"),
+            Limit::Alloc { .. } => flag_hint("--max-alloc MB"),
+        },
+        _ => String::new(),
+    }
 }
 
 /// Reads the photo and resolves its layout: `--regions`, else `--face`,
@@ -347,9 +432,10 @@ pub fn load(args: &PhotoArgs) -> Result<LoadedPhoto, CliError> {
     load_with(args, current_limits())
 }
 
-/// [`load`] under the given decoding limits.
-pub fn load_with(args: &PhotoArgs, limits: DecodeLimits) -> Result<LoadedPhoto, CliError> {
-    let rgb = read_photo_with(&args.photo, limits)?;
+/// [`load`] under the given input limits. Line art with no face found
+/// takes the whole drawing as its face box, without a warning.
+pub fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, CliError> {
+    let (rgb, art) = read_input(&args.photo, limits)?;
     let luma = luma(&rgb);
     let (w, h) = rgb.dimensions();
     let layout = if let Some(path) = &args.regions {
@@ -373,6 +459,7 @@ pub fn load_with(args: &PhotoArgs, limits: DecodeLimits) -> Result<LoadedPhoto, 
                     .to_string(),
                 ))
             }
+            None if art => detect_face(&luma).unwrap_or(Rect { x: 0, y: 0, w, h }),
             None => detect_face(&luma).unwrap_or_else(|| {
                 eprintln!(
                     "linemorph: {}: no face found; using a centred box (give --face X,Y,W,H or --regions FILE to place it)",
@@ -383,7 +470,12 @@ pub fn load_with(args: &PhotoArgs, limits: DecodeLimits) -> Result<LoadedPhoto, 
         };
         refine_eyes(&layout_from_face(face, w, h), &luma)
     };
-    Ok(LoadedPhoto { rgb, luma, layout })
+    Ok(LoadedPhoto {
+        rgb,
+        luma,
+        layout,
+        art,
+    })
 }
 
 /// The fallback face box: a centred square of 60 % of the shorter side.

@@ -196,6 +196,66 @@ impl Drop for AtomicFile {
     }
 }
 
+/// Several outputs of one command, written as one: each is written whole to
+/// its temporary beside its target, and only when every one is complete are
+/// they renamed into place. A failure while writing any of them (a full
+/// disk, a bad folder) leaves every target as it was.
+#[derive(Default)]
+pub struct Staged {
+    files: Vec<AtomicFile>,
+}
+
+impl Staged {
+    /// Writes `bytes` to a temporary beside `path`, to be renamed over it by
+    /// [`commit`](Staged::commit).
+    pub fn add(&mut self, path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+        let mut f = AtomicFile::create(path)?;
+        f.file()
+            .write_all(bytes)
+            .map_err(|e| CliError::io(path, format!("cannot write: {e}")))?;
+        self.add_file(f);
+        Ok(())
+    }
+
+    /// Takes an output written by the caller (a streamed GIF).
+    pub fn add_file(&mut self, f: AtomicFile) {
+        self.files.push(f);
+    }
+
+    /// Flushes every file to disk, then renames each into place.
+    pub fn commit(mut self) -> Result<(), CliError> {
+        for f in &mut self.files {
+            let target = f.target.clone();
+            f.file()
+                .sync_all()
+                .map_err(|e| CliError::io(&target, format!("cannot write: {e}")))?;
+        }
+        for f in self.files.drain(..) {
+            f.commit()?;
+        }
+        Ok(())
+    }
+}
+
+/// Refuses two outputs of one command that name the same file.
+pub fn check_distinct(outputs: &[&Path]) -> Result<(), CliError> {
+    for (i, a) in outputs.iter().enumerate() {
+        for b in &outputs[i + 1..] {
+            let same = match (fs::canonicalize(a), fs::canonicalize(b)) {
+                (Ok(x), Ok(y)) => x == y,
+                _ => a == b,
+            };
+            if same {
+                return Err(CliError::usage_at(
+                    b,
+                    "two outputs name the same file; give each its own name".into(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A folder of frames being written: files go into a temporary folder
 /// beside (or, for an existing target folder, inside) the target, and are
 /// moved into place only when all are written; dropping it uncommitted

@@ -5,14 +5,17 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use linemorph::portrait::{analyze, portrait_drawing, style_lod};
+use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod};
+use linemorph::raster::Bitmap;
+use linemorph::render::drawing::Drawing;
+use linemorph::render::styling::style_scene;
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::svg::to_svg;
 use linemorph::render::{render_two_tone, View};
 
 use super::input::{load, parse_frect, AnalysisArgs, LodArgs, PhotoArgs};
-use super::output::{check_not_input, png_bytes, write_atomic};
+use super::output::{check_distinct, check_not_input, png_bytes, write_atomic, Staged};
 use super::style::load_style;
 use super::CliError;
 
@@ -98,6 +101,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     check_not_input(&a.output, &inputs)?;
     if let Some(f) = &a.flrec {
         check_not_input(f, &inputs)?;
+        check_distinct(&[&a.output, f])?;
     }
     let opts = a.analysis.options()?;
     let style = load_style(&a.style)?;
@@ -128,7 +132,6 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
             "the output would be {ow}×{oh} pixels; reduce --zoom, --scale, --width or --view"
         )));
     }
-    let analysis = analyze(&photo.luma, &photo.layout, &opts);
     let mut lod = a.lod.apply(style_lod(photo.layout.face.w as f32, &style))?;
     lod.zoom = lod_zoom;
     if a.no_details {
@@ -142,7 +145,48 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         lod.min_length = [0.0; 5];
         lod.zoom = 1.0;
     }
+    if photo.art {
+        if let Some(f) = &a.flrec {
+            return Err(CliError::usage_at(
+                f,
+                "line art has no feature-line record; --flrec needs a photo".into(),
+            ));
+        }
+        let mut scene = line_art_scene(&photo.luma, &style);
+        if a.no_details {
+            scene.strokes.clear();
+            scene.dots.clear();
+        }
+        let drawing = style_scene(&scene, &style);
+        let bytes = drawing_bytes(&a, kind, &drawing, view, (ow, oh), None, thresholds)?;
+        return write_atomic(&a.output, &bytes);
+    }
+    let analysis = analyze(&photo.luma, &photo.layout, &opts);
     let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
+    let two_tone = a.no_details.then_some(&analysis.two_tone);
+    let bytes = drawing_bytes(&a, kind, &drawing, view, (ow, oh), two_tone, thresholds)?;
+    // The portrait and its record are renamed into place together.
+    let mut out = Staged::default();
+    out.add(&a.output, &bytes)?;
+    if let Some(path) = &a.flrec {
+        out.add(path, rec.to_json().as_bytes())?;
+    }
+    out.commit()
+}
+
+/// The drawing encoded as the output asks: the viewer page (with the level
+/// of detail `thresholds`), the SVG of `view`, or its PNG (exactly the
+/// `two_tone` bitmap when given, for `--no-details`).
+fn drawing_bytes(
+    a: &PortraitArgs,
+    kind: Kind,
+    drawing: &Drawing,
+    view: View,
+    (ow, oh): (u32, u32),
+    two_tone: Option<&Bitmap>,
+    thresholds: [f32; 5],
+) -> Result<Vec<u8>, CliError> {
+    let (w, h) = (drawing.width, drawing.height);
     let bytes = match kind {
         Kind::Html => {
             let title = a
@@ -151,19 +195,17 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            viewer_html(&title, &to_svg(&drawing, View::whole(w, h)), thresholds).into_bytes()
+            viewer_html(&title, &to_svg(drawing, View::whole(w, h)), thresholds).into_bytes()
         }
-        Kind::Svg => to_svg(&drawing, view).into_bytes(),
-        Kind::Png if a.no_details => png_bytes(&render_two_tone(&analysis.two_tone, view))?,
-        Kind::Png => {
-            let pixmap = render_drawing(&drawing, view)
-                .ok_or_else(|| CliError::usage(format!("cannot render a {ow}×{oh} image")))?;
-            png_bytes(&to_rgb(&pixmap))?
-        }
+        Kind::Svg => to_svg(drawing, view).into_bytes(),
+        Kind::Png => match two_tone {
+            Some(tt) => png_bytes(&render_two_tone(tt, view))?,
+            None => {
+                let pixmap = render_drawing(drawing, view)
+                    .ok_or_else(|| CliError::usage(format!("cannot render a {ow}×{oh} image")))?;
+                png_bytes(&to_rgb(&pixmap))?
+            }
+        },
     };
-    write_atomic(&a.output, &bytes)?;
-    if let Some(path) = &a.flrec {
-        write_atomic(path, rec.to_json().as_bytes())?;
-    }
-    Ok(())
+    Ok(bytes)
 }

@@ -8,7 +8,7 @@ use linemorph::face::regions_json;
 use linemorph::render::regions_overlay;
 
 use super::input::{load, PhotoArgs};
-use super::output::{check_not_input, png_bytes, write_atomic};
+use super::output::{check_distinct, check_not_input, png_bytes, Staged};
 use super::CliError;
 
 /// Arguments of `linemorph regions`.
@@ -33,12 +33,15 @@ pub fn run(a: RegionsArgs) -> Result<(), CliError> {
     check_not_input(&a.output, &inputs)?;
     if let Some(j) = &a.json {
         check_not_input(j, &inputs)?;
+        check_distinct(&[&a.output, j])?;
     }
     let photo = load(&a.photo)?;
     let img = regions_overlay(&photo.rgb, &photo.layout);
-    write_atomic(&a.output, &png_bytes(&img)?)?;
+    // The overlay and the JSON are renamed into place together.
+    let mut out = Staged::default();
+    out.add(&a.output, &png_bytes(&img)?)?;
     if let Some(path) = &a.json {
-        write_atomic(path, regions_json(&photo.layout).as_bytes())?;
+        out.add(path, regions_json(&photo.layout).as_bytes())?;
     }
-    Ok(())
+    out.commit()
 }

@@ -112,7 +112,8 @@ pub struct Item {
 /// A named group of items, drawn in order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layer {
-    /// The group's id: `base`, or a window name.
+    /// The group's id: `base`, `lines` (line art's strokes), or a window
+    /// name.
     pub id: String,
     /// The items.
     pub items: Vec<Item>,

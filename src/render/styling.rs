@@ -280,8 +280,9 @@ fn stroke_item(stroke: &Stroke, style: &Style, rng: &mut SplitMix) -> Option<Ite
         paint,
         color: rgb(d.color),
         opacity: d.intensity,
-        window: Some(stroke.window),
-        length: Some(stroke.length),
+        window: stroke.window,
+        // Line art's strokes have no window, so viewers never hide them.
+        length: stroke.window.map(|_| stroke.length),
     })
 }
 
@@ -291,27 +292,34 @@ fn stroke_item(stroke: &Stroke, style: &Style, rng: &mut SplitMix) -> Option<Ite
 pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
     let mut rng = SplitMix(style.detail.seed);
     let mut layers = vec![base_layer(scene, style)];
-    for name in WindowName::ALL {
+    // Line art's lines first, in a `lines` group that only line art has;
+    // then one group per face window, kept even when empty so a portrait's
+    // document always has the same structure.
+    let groups = std::iter::once(None).chain(WindowName::ALL.map(Some));
+    for window in groups {
         let mut items: Vec<Item> = scene
             .strokes
             .iter()
-            .filter(|s| s.window == name)
+            .filter(|s| s.window == window)
             .filter_map(|s| stroke_item(s, style, &mut rng))
             .collect();
         if style.detail.dots {
-            for dot in scene.dots.iter().filter(|d| d.window == name) {
+            for dot in scene.dots.iter().filter(|d| d.window == window) {
                 items.push(Item {
                     paths: vec![circle(dot.at, style.detail.dot_radius)],
                     paint: Paint::Fill { even_odd: false },
                     color: rgb(style.detail.color),
                     opacity: style.detail.intensity,
-                    window: Some(name),
+                    window,
                     length: None,
                 });
             }
         }
+        if window.is_none() && items.is_empty() {
+            continue;
+        }
         layers.push(Layer {
-            id: name.as_str().into(),
+            id: window.map_or("lines", |w| w.as_str()).into(),
             items,
         });
     }

@@ -1,0 +1,346 @@
+//! SVG line art as input: a drawing (ours, or one made in any editor)
+//! parsed by usvg and rendered by resvg onto white paper, under limits.
+//!
+//! Like a photo decoder this is a boundary to untrusted bytes, so every
+//! resource is bounded before it is spent: the file size, the XML node
+//! count, the nesting depth (checked without recursion, so 10000 nested
+//! groups are an error, not a stack overflow) and the rendered size. Nothing
+//! outside the document is read: `<image>` elements are dropped, whether
+//! they link a file, a URL or embed data, and text is not drawn (no fonts
+//! are loaded). Both are reported as notes.
+
+use image::RgbImage;
+
+use crate::photo::DecodeLimits;
+use crate::{Error, Limit};
+
+/// Limits on an SVG document, checked before it is converted or rendered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SvgLimits {
+    /// Largest accepted file, bytes.
+    pub max_bytes: u64,
+    /// Largest accepted number of XML nodes (elements, attributes' owners,
+    /// text runs).
+    pub max_nodes: u32,
+    /// Deepest accepted element nesting.
+    pub max_depth: u32,
+}
+
+impl SvgLimits {
+    /// The defaults: 16 MiB, 1 000 000 nodes, 256 levels.
+    pub const DEFAULT: SvgLimits = SvgLimits {
+        max_bytes: 16 << 20,
+        max_nodes: 1_000_000,
+        max_depth: 256,
+    };
+}
+
+impl Default for SvgLimits {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Rendered line art with what was left out of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Art {
+    /// The drawing on white, one pixel per SVG user unit (CSS pixel).
+    pub rgb: RgbImage,
+    /// What was not drawn, one sentence each (linked or embedded images,
+    /// text), for the caller to show as warnings.
+    pub notes: Vec<String>,
+}
+
+/// Whether `data` looks like an SVG document rather than a photo: after an
+/// optional byte-order mark and white space it starts with `<`. Photos
+/// (JPEG, PNG) never do. O(1) in practice.
+pub fn looks_like_svg(data: &[u8]) -> bool {
+    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    data.iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b == b'<')
+}
+
+/// Parses an SVG document and renders it on white at its own size (its
+/// `width` and `height`, or its `viewBox`, in CSS pixels). `size` bounds the
+/// rendered image the way it bounds a decoded photo, and it must be at
+/// least 32×32 like a photo. Cost: O(bytes) to parse, O(pixels × paths) to
+/// render at worst.
+pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Result<Art, Error> {
+    let bad = |m: String| Error::Svg(m);
+    if data.len() as u64 > limits.max_bytes {
+        return Err(bad(format!(
+            "the SVG is {} bytes; the most accepted is {} bytes",
+            data.len(),
+            limits.max_bytes
+        )));
+    }
+    let text = std::str::from_utf8(data).map_err(|e| {
+        bad(format!(
+            "the SVG is not UTF-8 text (invalid byte at offset {})",
+            e.valid_up_to()
+        ))
+    })?;
+    let xml_opt = usvg::roxmltree::ParsingOptions {
+        // A DTD can define entities that expand without bound; SVG line art
+        // has no use for them.
+        allow_dtd: false,
+        nodes_limit: limits.max_nodes,
+        // No external entities: nothing outside the document is read.
+        entity_resolver: None,
+    };
+    let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
+        bad(match e {
+            usvg::roxmltree::Error::NodesLimitReached => format!(
+                "the SVG has more than {} XML nodes, the most accepted",
+                limits.max_nodes
+            ),
+            usvg::roxmltree::Error::DtdDetected => {
+                "the SVG has a <!DOCTYPE> with a DTD, which is not read; remove it".to_string()
+            }
+            e => format!("the SVG is not well-formed XML: {e}"),
+        })
+    })?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "svg" {
+        return Err(bad(format!(
+            "the document's root element is <{}>, not <svg>",
+            root.tag_name().name()
+        )));
+    }
+    check_depth(&doc, limits.max_depth).map_err(bad)?;
+    let notes = notes(&doc);
+
+    let opt = usvg::Options {
+        resources_dir: None,
+        image_href_resolver: usvg::ImageHrefResolver {
+            resolve_data: Box::new(|_, _, _| None),
+            resolve_string: Box::new(|_, _| None),
+        },
+        // One more than ours so that our own check, with its clearer
+        // message, always comes first.
+        max_depth: limits.max_depth.saturating_add(1),
+        ..usvg::Options::default()
+    };
+    let tree = usvg::Tree::from_xmltree(&doc, &opt).map_err(|e| {
+        bad(match e {
+            usvg::Error::InvalidSize => {
+                "the SVG has no usable size: give it width and height, or a viewBox".to_string()
+            }
+            e => format!("cannot read the SVG: {e}"),
+        })
+    })?;
+    drop(doc);
+
+    let s = tree.size();
+    let (fw, fh) = (s.width().ceil(), s.height().ceil());
+    // Checked as floats first: a declared size can be any number.
+    let side = fw.max(fh);
+    let (w, h) = (
+        fw.min(u32::MAX as f32) as u32,
+        fh.min(u32::MAX as f32) as u32,
+    );
+    if side > size.max_side as f32 {
+        return Err(Error::TooLarge {
+            width: w,
+            height: h,
+            limit: Limit::Side { max: size.max_side },
+        });
+    }
+    size.check(w, h, 4, true)?;
+    if w < 32 || h < 32 {
+        return Err(Error::TooSmall {
+            width: w,
+            height: h,
+        });
+    }
+    let mut pixmap = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| bad(format!("cannot make a {w}×{h} canvas")))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    // Opaque paper under everything, so the premultiplied pixels are the
+    // colours themselves.
+    let rgb = RgbImage::from_fn(w, h, |x, y| {
+        let p = pixmap.pixels()[(y * w + x) as usize];
+        image::Rgb([p.red(), p.green(), p.blue()])
+    });
+    Ok(Art { rgb, notes })
+}
+
+/// Refuses documents nested deeper than `max_depth` elements. Iterative, so
+/// depth costs no stack.
+fn check_depth(doc: &usvg::roxmltree::Document, max_depth: u32) -> Result<(), String> {
+    let mut stack = vec![(doc.root_element(), 1u32)];
+    while let Some((node, depth)) = stack.pop() {
+        if depth > max_depth {
+            return Err(format!(
+                "the SVG nests elements more than {max_depth} deep, the most accepted"
+            ));
+        }
+        stack.extend(
+            node.children()
+                .filter(|c| c.is_element())
+                .map(|c| (c, depth + 1)),
+        );
+    }
+    Ok(())
+}
+
+/// What will not be drawn: images (never loaded) and text (no fonts).
+fn notes(doc: &usvg::roxmltree::Document) -> Vec<String> {
+    let count = |name: &str| {
+        doc.descendants()
+            .filter(|n| n.is_element() && n.tag_name().name() == name)
+            .count()
+    };
+    let mut notes = Vec::new();
+    let images = count("image");
+    if images > 0 {
+        notes.push(format!(
+            "{images} <image> element{} not drawn: linked and embedded images are not read",
+            if images == 1 { "" } else { "s" }
+        ));
+    }
+    let texts = count("text");
+    if texts > 0 {
+        notes.push(format!(
+            "{texts} <text> element{} not drawn: text is not rendered; convert it to paths",
+            if texts == 1 { "" } else { "s" }
+        ));
+    }
+    notes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn render(svg: &str) -> Result<Art, Error> {
+        render_svg(svg.as_bytes(), &SvgLimits::DEFAULT, &DecodeLimits::DEFAULT)
+    }
+
+    fn ink(art: &Art) -> usize {
+        art.rgb.pixels().filter(|p| p.0[0] < 128).count()
+    }
+
+    #[test]
+    fn a_black_rectangle_renders_at_its_size() {
+        let art = render(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="40">
+                 <rect x="10" y="10" width="20" height="10" fill="black"/></svg>"#,
+        )
+        .unwrap();
+        assert_eq!(art.rgb.dimensions(), (64, 40));
+        assert_eq!(ink(&art), 200);
+        assert_eq!(art.rgb.get_pixel(0, 0).0, [255, 255, 255]);
+        assert!(art.notes.is_empty());
+    }
+
+    #[test]
+    fn the_view_box_gives_the_size_when_there_is_no_width() {
+        let art = render(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 50 70">
+                 <path d="M5 5 L45 65" stroke="black" stroke-width="3"/></svg>"#,
+        )
+        .unwrap();
+        assert_eq!(art.rgb.dimensions(), (50, 70));
+        assert!(ink(&art) > 100);
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_without_recursion() {
+        let n = 10_000;
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">{}{}</svg>"#,
+            "<g>".repeat(n),
+            "</g>".repeat(n)
+        );
+        let e = render(&svg).unwrap_err().to_string();
+        assert!(e.contains("more than 256 deep"), "{e}");
+    }
+
+    #[test]
+    fn node_and_byte_limits_are_checked() {
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">{}</svg>"#,
+            "<rect/>".repeat(100)
+        );
+        let tight = SvgLimits {
+            max_nodes: 50,
+            ..SvgLimits::DEFAULT
+        };
+        let e = render_svg(svg.as_bytes(), &tight, &DecodeLimits::DEFAULT).unwrap_err();
+        assert!(e.to_string().contains("more than 50 XML nodes"), "{e}");
+        let small = SvgLimits {
+            max_bytes: 100,
+            ..SvgLimits::DEFAULT
+        };
+        let e = render_svg(svg.as_bytes(), &small, &DecodeLimits::DEFAULT).unwrap_err();
+        assert!(e.to_string().contains("most accepted is 100 bytes"), "{e}");
+    }
+
+    #[test]
+    fn images_are_not_loaded_and_are_reported() {
+        let dir = std::env::temp_dir().join(format!("linemorph-art-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let png = dir.join("black.png");
+        image::RgbImage::from_pixel(40, 40, image::Rgb([0, 0, 0]))
+            .save(&png)
+            .unwrap();
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"
+                    width="40" height="40"><image width="40" height="40" xlink:href="{}"/>
+                 <image width="40" height="40" href="file://{}"/></svg>"#,
+            png.display(),
+            png.display()
+        );
+        let art = render(&svg).unwrap();
+        assert_eq!(ink(&art), 0, "the linked image must not be drawn");
+        assert_eq!(art.notes.len(), 1);
+        assert!(art.notes[0].starts_with("2 <image> elements not drawn"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn malformed_and_odd_documents_are_errors() {
+        let cases: &[(&str, &str)] = &[
+            ("<svg", "not well-formed"),
+            ("<html></html>", "root element is <html>"),
+            (
+                r#"<!DOCTYPE svg [<!ENTITY a "aaaa">]><svg xmlns="http://www.w3.org/2000/svg"/>"#,
+                "DTD",
+            ),
+            (
+                r#"<svg xmlns="http://www.w3.org/2000/svg"><rect width="5" height="5"/></svg>"#,
+                "",
+            ),
+            (
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"/>"#,
+                "at least 32×32",
+            ),
+            (
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="100000" height="100000"/>"#,
+                "longest side accepted",
+            ),
+        ];
+        for (svg, want) in cases {
+            match render(svg) {
+                Err(e) => assert!(e.to_string().contains(want), "{svg}: {e}"),
+                // usvg's default size (100×100) applies with no size at all.
+                Ok(art) => assert!(want.is_empty(), "{svg}: {:?}", art.rgb.dimensions()),
+            }
+        }
+        let e = render_svg(b"\xff\xfe<svg/>", &SvgLimits::DEFAULT, &DecodeLimits::DEFAULT)
+            .unwrap_err();
+        assert!(e.to_string().contains("not UTF-8"), "{e}");
+    }
+
+    #[test]
+    fn sniffing_tells_svg_from_photos() {
+        assert!(looks_like_svg(b"  \n<?xml version='1.0'?><svg/>"));
+        assert!(looks_like_svg(b"\xEF\xBB\xBF<svg/>"));
+        assert!(!looks_like_svg(b"\x89PNG\r\n"));
+        assert!(!looks_like_svg(b"\xFF\xD8\xFF"));
+        assert!(!looks_like_svg(b""));
+    }
+}
