@@ -154,10 +154,14 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
             height: h,
         });
     }
-    let mut pixmap = tiny_skia::Pixmap::new(w, h)
-        .ok_or_else(|| bad(format!("cannot make a {w}×{h} canvas")))?;
+    let mut pixmap =
+        tiny_skia::Pixmap::new(w, h).ok_or_else(|| bad(format!("cannot make a {w}×{h} canvas")))?;
     pixmap.fill(tiny_skia::Color::WHITE);
-    resvg::render(&tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
+    );
     // Opaque paper under everything, so the premultiplied pixels are the
     // colours themselves.
     let rgb = RgbImage::from_fn(w, h, |x, y| {
@@ -330,8 +334,12 @@ mod tests {
                 Ok(art) => assert!(want.is_empty(), "{svg}: {:?}", art.rgb.dimensions()),
             }
         }
-        let e = render_svg(b"\xff\xfe<svg/>", &SvgLimits::DEFAULT, &DecodeLimits::DEFAULT)
-            .unwrap_err();
+        let e = render_svg(
+            b"\xff\xfe<svg/>",
+            &SvgLimits::DEFAULT,
+            &DecodeLimits::DEFAULT,
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("not UTF-8"), "{e}");
     }
 

@@ -6,8 +6,8 @@ use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
 use crate::lines::fit::{fit, Fit, FitParams};
 use crate::lines::outline::trace_outlines;
-use crate::lines::FlRec;
 use crate::lines::track::{chain_length, track};
+use crate::lines::FlRec;
 use crate::raster::dt::feature_transform;
 use crate::raster::thin::thin;
 use crate::raster::Bitmap;
@@ -167,7 +167,7 @@ pub const ART_LINE_RADIUS: f32 = 2.5;
 /// that radius of it, an opening) become regions, and the rest, the lines,
 /// are thinned, tracked and fitted into strokes that belong to no window.
 /// Slivers the opening leaves at a fill's corners (chains shorter than two
-/// radii, dots beside a fill) are dropped. Cost: two exact distance
+/// radii and dots, within two pixels of a fill's core's reach) are dropped. Cost: two exact distance
 /// transforms, thinning and tracing, O(pixels), plus the fits.
 pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_border: bool) -> Scene {
     let (w, h) = (ink.width(), ink.height());
@@ -188,13 +188,15 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
     let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
     let tracks = track(&thin(&lines));
     let centre = |(x, y): (u32, u32)| [x as f32 + 0.5, y as f32 + 0.5];
+    let near2 = (ART_LINE_RADIUS + 2.0) * (ART_LINE_RADIUS + 2.0);
+    let beside_fill = |(x, y): (u32, u32)| core_dist2(x as usize, y as usize) as f32 <= near2;
     let min_len = 2.0 * ART_LINE_RADIUS as f64;
     let strokes = tracks
         .lines
         .into_iter()
         .filter_map(|chain| {
             let length = chain_length(&chain.points, chain.closed);
-            if length < min_len {
+            if length < min_len && chain.points.iter().any(|&p| beside_fill(p)) {
                 return None;
             }
             let samples: Vec<Point> = chain.points.iter().map(|&p| centre(p)).collect();
@@ -208,11 +210,10 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
             })
         })
         .collect();
-    let near2 = (ART_LINE_RADIUS + 2.0) * (ART_LINE_RADIUS + 2.0);
     let dots = tracks
         .dots
         .into_iter()
-        .filter(|&(x, y)| core_dist2(x as usize, y as usize) as f32 > near2)
+        .filter(|&p| !beside_fill(p))
         .map(|p| SceneDot {
             window: None,
             at: centre(p),

@@ -941,11 +941,19 @@ fn put<'a>(dir: &Path, name: &'a str, text: &str) -> &'a str {
 #[test]
 fn svg_that_is_malformed() {
     let dir = scratch("svg-malformed");
-    let f = put(&dir, "broken.svg", r#"<svg xmlns="http://www.w3.org/2000/svg"><g></svg>"#);
+    let f = put(
+        &dir,
+        "broken.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><g></svg>"#,
+    );
     portrait_refused(&dir, os(f), 1, &["not well-formed XML", "at 1:44"]);
     let f = put(&dir, "page.svg", "<html><body/></html>");
     portrait_refused(&dir, os(f), 1, &["root element is <html>, not <svg>"]);
-    let f = put(&dir, "nosize.svg", r#"<svg xmlns="http://www.w3.org/2000/svg" width="0" height="10"/>"#);
+    let f = put(
+        &dir,
+        "nosize.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="0" height="10"/>"#,
+    );
     portrait_refused(&dir, os(f), 1, &["no usable size"]);
     // Sniffed by content under a photo's name, and refused as SVG.
     let f = put(&dir, "drawing.png", "  <svg");
@@ -965,7 +973,14 @@ fn svg_nested_10000_deep() {
     portrait_refused(&dir, os(f), 1, &["nests elements more than 256 deep"]);
     let line = refused(
         &dir,
-        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-depth"), os("100")],
+        &[
+            os("portrait"),
+            os(f),
+            os("-o"),
+            os("out.svg"),
+            os("--max-svg-depth"),
+            os("100"),
+        ],
         1,
         "deep.svg: ",
         &["more than 100 deep"],
@@ -977,11 +992,19 @@ fn svg_nested_10000_deep() {
 fn svg_over_the_size_and_node_limits() {
     let dir = scratch("svg-limits");
     let rects = "<rect width=\"1\" height=\"1\"/>".repeat(2000);
-    let text = format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">{rects}</svg>"#);
+    let text =
+        format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">{rects}</svg>"#);
     let f = put(&dir, "many.svg", &text);
     refused(
         &dir,
-        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-nodes"), os("1000")],
+        &[
+            os("portrait"),
+            os(f),
+            os("-o"),
+            os("out.svg"),
+            os("--max-svg-nodes"),
+            os("1000"),
+        ],
         1,
         "many.svg: ",
         &["more than 1000 XML nodes", "--max-svg-nodes"],
@@ -993,7 +1016,14 @@ fn svg_over_the_size_and_node_limits() {
     let f = put(&dir, "big.svg", &big);
     refused(
         &dir,
-        &[os("portrait"), os(f), os("-o"), os("out.svg"), os("--max-svg-size"), os("1")],
+        &[
+            os("portrait"),
+            os(f),
+            os("-o"),
+            os("out.svg"),
+            os("--max-svg-size"),
+            os("1"),
+        ],
         1,
         "big.svg: ",
         &["larger than the limit of 1 MiB", "--max-svg-size"],
@@ -1003,8 +1033,17 @@ fn svg_over_the_size_and_node_limits() {
         "huge.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="100000" height="100000"/>"#,
     );
-    portrait_refused(&dir, os(f), 1, &["100000×100000", "longest side accepted is 16384"]);
-    let f = put(&dir, "tiny.svg", r#"<svg xmlns="http://www.w3.org/2000/svg" width="8" height="8"/>"#);
+    portrait_refused(
+        &dir,
+        os(f),
+        1,
+        &["100000×100000", "longest side accepted is 16384"],
+    );
+    let f = put(
+        &dir,
+        "tiny.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="8" height="8"/>"#,
+    );
     portrait_refused(&dir, os(f), 1, &["at least 32×32"]);
     let f = put(
         &dir,
@@ -1032,7 +1071,10 @@ fn svg_that_references_an_external_file() {
         abs.display()
     );
     put(&dir, "linked.svg", &text);
-    let out = run(&dir, &[os("portrait"), os("linked.svg"), os("-o"), os("out.png")]);
+    let out = run(
+        &dir,
+        &[os("portrait"), os("linked.svg"), os("-o"), os("out.png")],
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     check_stderr(
@@ -1055,14 +1097,28 @@ fn a_second_output_that_cannot_be_written_leaves_the_first_untouched() {
     let p = photo.as_os_str();
     refused(
         &dir,
-        &[os("portrait"), p, os("-o"), os("out.svg"), os("--flrec"), os("taken")],
+        &[
+            os("portrait"),
+            p,
+            os("-o"),
+            os("out.svg"),
+            os("--flrec"),
+            os("taken"),
+        ],
         1,
         "taken: ",
         &["cannot write"],
     );
     refused(
         &dir,
-        &[os("regions"), p, os("-o"), os("out.png"), os("--json"), os("taken")],
+        &[
+            os("regions"),
+            p,
+            os("-o"),
+            os("out.png"),
+            os("--json"),
+            os("taken"),
+        ],
         1,
         "taken: ",
         &["cannot write"],
@@ -1087,7 +1143,14 @@ fn a_second_output_that_cannot_be_written_leaves_the_first_untouched() {
     // Two outputs naming one file are refused before any work.
     refused(
         &dir,
-        &[os("portrait"), p, os("-o"), os("out.svg"), os("--flrec"), os("./out.svg")],
+        &[
+            os("portrait"),
+            p,
+            os("-o"),
+            os("out.svg"),
+            os("--flrec"),
+            os("./out.svg"),
+        ],
         2,
         "./out.svg: ",
         &["two outputs name the same file"],

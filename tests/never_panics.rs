@@ -301,6 +301,80 @@ proptest! {
 }
 
 // ---------------------------------------------------------------------------
+// SVG line art
+// ---------------------------------------------------------------------------
+
+/// A number as SVG might carry it, ordinary or hostile.
+fn svg_number() -> impl Strategy<Value = String> {
+    prop_oneof![
+        4 => (-20.0f32..120.0).prop_map(|v| format!("{v:.1}")),
+        1 => prop::sample::select(vec![
+            "0", "-0", "1e38", "-1e38", "1e-40", "NaN", "inf", "", "1e", ".", "5%", "3em",
+        ])
+        .prop_map(str::to_string),
+    ]
+}
+
+/// One random element: a shape, a path of random commands, or a group
+/// (with a random transform) around more elements.
+fn svg_element() -> impl Strategy<Value = String> {
+    let shape = prop_oneof![
+        (svg_number(), svg_number(), svg_number(), svg_number()).prop_map(|(x, y, w, h)| format!(
+            r#"<rect x="{x}" y="{y}" width="{w}" height="{h}"/>"#
+        )),
+        (svg_number(), svg_number(), svg_number(), svg_number()).prop_map(|(x, y, r, sw)| format!(
+            r#"<circle cx="{x}" cy="{y}" r="{r}" fill="none" stroke="black" stroke-width="{sw}"/>"#
+        )),
+        proptest::collection::vec(
+            (
+                prop::sample::select(vec!["M", "L", "C", "Q", "A", "Z", "h", "v", "s"]),
+                svg_number()
+            ),
+            0..24
+        )
+        .prop_map(|cmds| {
+            let d: String = cmds.iter().map(|(c, n)| format!("{c}{n} {n} ")).collect();
+            format!(
+                r#"<path d="{d}" stroke="black" stroke-dasharray="2 {}"/>"#,
+                d.len() % 5
+            )
+        }),
+    ];
+    shape.prop_recursive(4, 32, 6, |inner| {
+        (
+            proptest::collection::vec(inner, 0..6),
+            svg_number(),
+            svg_number(),
+        )
+            .prop_map(|(kids, a, b)| {
+                format!(
+                    r#"<g transform="rotate({a}) scale({b})" opacity="0.7">{}</g>"#,
+                    kids.concat()
+                )
+            })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// Random drawings through `art::render_svg`, the line-art scene and
+    /// every built-in style (the `svg` fuzz body).
+    #[test]
+    fn svg_line_art(
+        w in 24u32..120,
+        h in 24u32..120,
+        kids in proptest::collection::vec(svg_element(), 0..8),
+    ) {
+        let doc = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 100 100">{}</svg>"#,
+            kids.concat()
+        );
+        fuzz_bodies::svg(doc.as_bytes());
+    }
+}
+
+// ---------------------------------------------------------------------------
 // Fuzz seeds and crash inputs
 // ---------------------------------------------------------------------------
 
@@ -314,6 +388,7 @@ fn run_fuzz_body(path: &Path) {
         "regions" => fuzz_bodies::regions(&data),
         "photo" => fuzz_bodies::photo(&data),
         "bitmap" => fuzz_bodies::bitmap(&data),
+        "svg" => fuzz_bodies::svg(&data),
         _ => panic!("{}: no fuzz target named {target:?}", path.display()),
     }
 }
@@ -444,7 +519,7 @@ fn fuzz_crash_inputs_do_not_panic() {
 fn fuzz_seeds_do_not_panic() {
     let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
     let mut n = 0;
-    for target in ["style", "regions", "photo", "bitmap"] {
+    for target in ["style", "regions", "photo", "bitmap", "svg"] {
         let Ok(entries) = std::fs::read_dir(corpus.join(target)) else {
             continue;
         };
@@ -461,6 +536,7 @@ fn fuzz_seeds_do_not_panic() {
                 "style" => fuzz_bodies::style(&data),
                 "regions" => fuzz_bodies::regions(&data),
                 "photo" => fuzz_bodies::photo(&data),
+                "svg" => fuzz_bodies::svg(&data),
                 _ => fuzz_bodies::bitmap(&data),
             }
             n += 1;

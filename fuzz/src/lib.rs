@@ -128,7 +128,10 @@ pub fn svg(data: &[u8]) {
         return;
     };
     let (w, h) = art.rgb.dimensions();
-    assert!((32..=256).contains(&w) && (32..=256).contains(&h), "{w}×{h}");
+    assert!(
+        (32..=256).contains(&w) && (32..=256).contains(&h),
+        "{w}×{h}"
+    );
     let gray = luma(&art.rgb);
     for name in ["line-drawing", "pen-and-ink", "two-tone"] {
         let style = linemorph::style::builtin(name).expect("built-in style");

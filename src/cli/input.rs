@@ -8,10 +8,10 @@ use std::sync::Mutex;
 use clap::{Args, ValueEnum};
 use image::{GrayImage, RgbImage};
 
+use linemorph::art::{looks_like_svg, render_svg, SvgLimits};
 use linemorph::face::WindowName;
 use linemorph::face::{detect_face, layout_from_face, parse_regions, refine_eyes, Layout, Rect};
 use linemorph::lines::LevelOfDetail;
-use linemorph::art::{looks_like_svg, render_svg, SvgLimits};
 use linemorph::photo::{decode, DecodeLimits, Limit};
 use linemorph::portrait::{AnalysisOptions, ThresholdSource};
 use linemorph::raster::edges::{EdgeOperator, EdgeParams};

@@ -8,9 +8,9 @@ use clap::Args;
 use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod};
 use linemorph::raster::Bitmap;
 use linemorph::render::drawing::Drawing;
-use linemorph::render::styling::style_scene;
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
 use linemorph::render::{render_two_tone, View};
 
