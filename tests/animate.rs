@@ -51,14 +51,19 @@ fn agreement(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
 fn last_frame(svg: &str) -> String {
     let mut out = String::new();
     let mut rest = svg;
-    // Each animated element is `<tag ... attr="X" ...><animate attributeName="attr" values="X;Y" .../>`.
+    // Each animated element is `<tag ... attr="X" ...><animate
+    // attributeName="attr" to="Y" .../>` (or `values="X;Y;X"` in ping-pong,
+    // whose last frame is X again).
     while let Some(i) = rest.find("<animate ") {
         let (before, after) = rest.split_at(i);
         let end = after.find("/>").unwrap() + 2;
         let anim = &after[..end];
         let attr = between(anim, "attributeName=\"", "\"");
-        let values = between(anim, "values=\"", "\"");
-        let last = values.rsplit(';').next().unwrap();
+        let last = if anim.contains(" to=\"") {
+            between(anim, " to=\"", "\"")
+        } else {
+            between(anim, "values=\"", "\"").rsplit(';').next().unwrap()
+        };
         // Rewrite the attribute on the element this animate belongs to: the
         // nearest preceding start tag.
         let tag_start = before.rfind('<').unwrap();
@@ -312,4 +317,40 @@ fn bad_animation_requests_are_refused() {
     assert!(!svg.exists());
     // No temporary is left behind by the refused runs.
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+}
+
+/// The product's promise: an animated SVG weighs a fraction of the GIF of
+/// the same morph. Sizes of the demo pair (default k = 60, loop), in each
+/// built-in style, measured in the same run.
+#[test]
+fn animated_svg_is_a_fraction_of_the_gif() {
+    let dir = scratch("sizes");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    for (style, most) in [
+        ("line-drawing", 0.25),
+        ("pen-and-ink", 0.3),
+        ("two-tone", 0.25),
+    ] {
+        let size = |name: &str| {
+            let out = dir.join(name);
+            ok(&[
+                os("animate"),
+                a.as_os_str(),
+                b.as_os_str(),
+                os("--style"),
+                os(style),
+                os("-o"),
+                out.as_os_str(),
+            ]);
+            std::fs::metadata(&out).unwrap().len() as f64
+        };
+        let (svg, gif) = (size("m.svg"), size("m.gif"));
+        let ratio = svg / gif;
+        eprintln!(
+            "{style}: animated SVG {:.0} KB, GIF {:.0} KB, ratio {ratio:.3}",
+            svg / 1e3,
+            gif / 1e3
+        );
+        assert!(ratio <= most, "{style}: SVG/GIF = {ratio:.3}");
+    }
 }

@@ -7,7 +7,7 @@
 use svg::node::element::{Animate, Group, Rectangle};
 use svg::Document;
 
-use super::drawing::{hex, path_data, push_num, Drawing, Item, Seg, SubPath};
+use super::drawing::{hex, path_data, push_num, Drawing, Item, Paint, Seg, SubPath};
 use super::svg::item_path;
 
 /// How the animation repeats.
@@ -63,18 +63,20 @@ fn secs(v: f32) -> String {
     s
 }
 
-/// An `<animate>` of one attribute between two values (and back, for
-/// ping-pong).
+/// An `<animate>` of one attribute from its value on the element, `from`,
+/// to `to` (and back, for ping-pong). Once and loop are SMIL "to"
+/// animations, which start from the element's own value, so the start is
+/// not written a second time (a third of an animated path's bytes);
+/// ping-pong needs `values="from;to;from"`.
 fn animate(attr: &str, from: &str, to: &str, t: Timing) -> Animate {
-    let (values, dur) = match t.repeat {
-        RepeatMode::PingPong => (format!("{from};{to};{from}"), 2.0 * t.seconds),
-        _ => (format!("{from};{to}"), t.seconds),
+    let a = Animate::new().set("attributeName", attr);
+    let a = match t.repeat {
+        RepeatMode::PingPong => a
+            .set("values", format!("{from};{to};{from}"))
+            .set("dur", secs(2.0 * t.seconds)),
+        _ => a.set("to", to).set("dur", secs(t.seconds)),
     };
-    let a = Animate::new()
-        .set("attributeName", attr)
-        .set("values", values)
-        .set("dur", secs(dur))
-        .set("fill", "freeze");
+    let a = a.set("fill", "freeze");
     match t.repeat {
         RepeatMode::Once => a,
         _ => a.set("repeatCount", "indefinite"),
@@ -104,6 +106,110 @@ fn morph_item(a: &Item, b: &Item, t: Timing, g: Group) -> Group {
             .set("opacity", "0")
             .add(animate("opacity", "0", &opacity_str(b.opacity), t));
     g.add(fade_out).add(fade_in)
+}
+
+/// How an item may share one `<path>` with its neighbours, if it may: as
+/// an opaque stroke (stroking sub-paths of one path paints exactly what
+/// stroking them as separate paths does, when nothing is translucent); or
+/// as an opaque non-zero fill whose every sub-path is convex and wound the
+/// same way, at both ends (dots): convex shapes of one winding fill, in one
+/// path, exactly their union. Other fills are left alone, since the
+/// windings of overlapping sub-paths of one path can cancel.
+fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
+    if a.opacity < 1.0 || b.opacity < 1.0 || !same_structure(&a.paths, &b.paths) {
+        return None;
+    }
+    if a.paint != b.paint || a.color != b.color {
+        return None;
+    }
+    let winding = match a.paint {
+        Paint::Stroke { .. } => 0,
+        Paint::Fill { even_odd: false } => {
+            let w = winding_of(&a.paths)?;
+            (winding_of(&b.paths)? == w).then_some(w)?
+        }
+        Paint::Fill { even_odd: true } => return None,
+    };
+    Some((a.paint, a.color, winding))
+}
+
+/// `1` or `-1` when every sub-path is closed and its control polygon is
+/// convex, turning once, all the same way (then, by the variation
+/// diminishing property of Béziers, each curve is convex too).
+fn winding_of(paths: &[SubPath]) -> Option<i8> {
+    let mut sign = 0i8;
+    for sp in paths {
+        if !sp.closed {
+            return None;
+        }
+        let mut pts = vec![sp.start];
+        for seg in &sp.segs {
+            match *seg {
+                Seg::Line(p) => pts.push(p),
+                Seg::Cubic(a, b, c) => pts.extend([a, b, c]),
+            }
+        }
+        pts.dedup();
+        while pts.len() > 1 && pts.last() == pts.first() {
+            pts.pop();
+        }
+        if pts.len() < 3 {
+            return None;
+        }
+        let n = pts.len();
+        let mut turn = 0.0f64;
+        for i in 0..n {
+            let (p, q, r) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
+            let (ux, uy) = ((q[0] - p[0]) as f64, (q[1] - p[1]) as f64);
+            let (vx, vy) = ((r[0] - q[0]) as f64, (r[1] - q[1]) as f64);
+            let cross = ux * vy - uy * vx;
+            let s: i8 = if cross > 0.0 {
+                1
+            } else if cross < 0.0 {
+                -1
+            } else {
+                0
+            };
+            if s != 0 {
+                if sign != 0 && s != sign {
+                    return None;
+                }
+                sign = s;
+            }
+            turn += cross.atan2(ux * vx + uy * vy);
+        }
+        // Once around, not twice.
+        if (turn.abs() - std::f64::consts::TAU).abs() > 1e-3 {
+            return None;
+        }
+    }
+    (sign != 0).then_some(sign)
+}
+
+/// The item pairs of a layer with each run of consecutive mergeable items
+/// of the same paint and colour joined into one item of many sub-paths, so
+/// that a run of strokes is one `<path>` and one `<animate>`, not one per
+/// stroke. Order is kept, so the picture is the same.
+fn merged(a: &[Item], b: &[Item]) -> Vec<(Item, Item)> {
+    let mut out: Vec<(Item, Item)> = Vec::new();
+    // The key of the run the last output item is, if it can grow.
+    let mut run = None;
+    for (x, y) in a.iter().zip(b) {
+        let key = merge_key(x, y);
+        if let (Some(k), Some((px, py))) = (key, out.last_mut()) {
+            if run == Some(k) {
+                px.paths.extend(x.paths.iter().cloned());
+                py.paths.extend(y.paths.iter().cloned());
+                // A merged path belongs to no single stroke.
+                px.window = None;
+                px.length = None;
+                continue;
+            }
+        }
+        out.push((x.clone(), y.clone()));
+        run = key;
+    }
+    out
 }
 
 /// One part of an animated SVG: the drawings at its two ends and an
@@ -152,15 +258,106 @@ pub fn animated_svg(parts: &[MorphPart], t: Timing) -> String {
                 la.id.clone()
             };
             let mut g = Group::new().set("id", id);
-            for (ia, ib) in la.items.iter().zip(&lb.items) {
+            for (ia, ib) in merged(&la.items, &lb.items) {
                 if ia.paths.is_empty() && ib.paths.is_empty() {
                     continue;
                 }
-                g = morph_item(ia, ib, t, g);
+                g = morph_item(&ia, &ib, t, g);
             }
             part = part.add(g);
         }
         doc = doc.add(part);
     }
     doc.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::drawing::{LineCap, LineJoin};
+
+    fn stroke(y: f32, opacity: f32) -> Item {
+        Item {
+            paths: vec![SubPath::from_points(&[[0.0, y], [10.0, y]], false).unwrap()],
+            paint: Paint::Stroke {
+                width: 1.0,
+                cap: LineCap::Round,
+                join: LineJoin::Round,
+            },
+            color: [0, 0, 0],
+            opacity,
+            window: None,
+            length: Some(10.0),
+        }
+    }
+
+    fn fill(points: &[[f32; 2]]) -> Item {
+        Item {
+            paths: vec![SubPath::from_points(points, true).unwrap()],
+            paint: Paint::Fill { even_odd: false },
+            ..stroke(0.0, 1.0)
+        }
+    }
+
+    #[test]
+    fn runs_of_opaque_strokes_and_convex_fills_become_one_path() {
+        let square = |x: f32| fill(&[[x, 0.0], [x + 2.0, 0.0], [x + 2.0, 2.0], [x, 2.0]]);
+        let a = vec![
+            stroke(1.0, 1.0),
+            stroke(2.0, 1.0),
+            stroke(3.0, 1.0),
+            stroke(4.0, 0.5), // translucent: alone
+            square(0.0),
+            square(5.0),
+            // Not convex (an L): alone.
+            fill(&[
+                [0.0, 0.0],
+                [4.0, 0.0],
+                [4.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 4.0],
+                [0.0, 4.0],
+            ]),
+            stroke(5.0, 1.0),
+        ];
+        let m = merged(&a, &a);
+        let sizes: Vec<usize> = m.iter().map(|(x, _)| x.paths.len()).collect();
+        assert_eq!(sizes, [3, 1, 2, 1, 1]);
+        assert_eq!(m[0].0.length, None);
+        // Opposite windings do not share a path.
+        let cw = fill(&[[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [2.0, 0.0]]);
+        assert_eq!(
+            merged(&[square(0.0), cw.clone()], &[square(0.0), cw]).len(),
+            2
+        );
+    }
+
+    #[test]
+    fn once_and_loop_are_to_animations_and_ping_pong_has_values() {
+        let a = Drawing {
+            width: 20,
+            height: 20,
+            paper: [255, 255, 255],
+            layers: vec![crate::render::drawing::Layer {
+                id: "base".into(),
+                items: vec![stroke(1.0, 1.0)],
+            }],
+        };
+        let mut b = a.clone();
+        b.layers[0].items[0] = stroke(9.0, 1.0);
+        let timing = |repeat| Timing {
+            seconds: 2.0,
+            repeat,
+        };
+        let once = animated_svg(&[(a.clone(), b.clone(), None)], timing(RepeatMode::Once));
+        assert!(once.contains(r#"d="M0 1l10 0""#), "{once}");
+        assert!(once.contains(r#"to="M0 9l10 0""#) && !once.contains("values="));
+        assert!(!once.contains("repeatCount"));
+        let pp = animated_svg(&[(a, b, None)], timing(RepeatMode::PingPong));
+        assert!(
+            pp.contains(r#"values="M0 1l10 0;M0 9l10 0;M0 1l10 0""#),
+            "{pp}"
+        );
+        assert!(pp.contains(r#"dur="4s""#));
+    }
 }
