@@ -7,7 +7,9 @@
 //! groups are an error, not a stack overflow) and the rendered size. Nothing
 //! outside the document is read: `<image>` elements are dropped, whether
 //! they link a file, a URL or embed data, and text is not drawn (no fonts
-//! are loaded). Both are reported as notes.
+//! are loaded). Filters are not applied either (their cost has no bound
+//! but the canvas: a blur of radius 1e5 on every shape). All three are
+//! reported as notes.
 
 use image::RgbImage;
 
@@ -120,6 +122,10 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         // One more than ours so that our own check, with its clearer
         // message, always comes first.
         max_depth: limits.max_depth.saturating_add(1),
+        // Filters are off: line art needs none, and a blur or morphology
+        // of huge radius, or turbulence of a thousand octaves, costs
+        // minutes per element. The injected sheet outranks the document.
+        style_sheet: Some("* { filter: none !important; }".to_string()),
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_xmltree(&doc, &opt).map_err(|e| {
@@ -127,10 +133,16 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
             usvg::Error::InvalidSize => {
                 "the SVG has no usable size: give it width and height, or a viewBox".to_string()
             }
+            usvg::Error::ElementsLimitReached
+            | usvg::Error::ParsingFailed(usvg::roxmltree::Error::NodesLimitReached) => format!(
+                "the SVG expands (through <use>) to more than {} nodes, the most accepted",
+                limits.max_nodes
+            ),
             e => format!("cannot read the SVG: {e}"),
         })
     })?;
     drop(doc);
+    check_extent(tree.root()).map_err(bad)?;
 
     let s = tree.size();
     let (fw, fh) = (s.width().ceil(), s.height().ceil());
@@ -190,6 +202,52 @@ fn check_depth(doc: &usvg::roxmltree::Document, max_depth: u32) -> Result<(), St
     Ok(())
 }
 
+/// The farthest any shape may reach from the origin, in pixels. The
+/// rasterizer's fixed-point edge arithmetic fails on shapes many orders of
+/// magnitude larger than the canvas (a filled circle of radius 1e10 makes
+/// it index out of bounds); no drawing needs a million pixels.
+pub const MAX_EXTENT: f32 = 1e6;
+
+/// Refuses a drawing with a shape beyond [`MAX_EXTENT`], in the main tree
+/// or in any clip path, mask or pattern. Groups are walked with a stack;
+/// only those sub-trees recurse, as deep as they nest.
+fn check_extent(root: &usvg::Group) -> Result<(), String> {
+    let mut stack = vec![root];
+    while let Some(group) = stack.pop() {
+        let mut result = Ok(());
+        for node in group.children() {
+            node.subroots(|sub| {
+                if result.is_ok() {
+                    result = check_extent(sub);
+                }
+            });
+            result.clone()?;
+            match node {
+                usvg::Node::Group(g) => stack.push(g),
+                usvg::Node::Path(p) => {
+                    let local = p.data().bounds();
+                    let boxes = [
+                        Some((local.left(), local.top(), local.right(), local.bottom())),
+                        p.abs_stroke_bounding_box()
+                            .map(|r| (r.left(), r.top(), r.right(), r.bottom())),
+                    ];
+                    for (l, t, r, b) in boxes.into_iter().flatten() {
+                        let far = [l, t, r, b].into_iter().map(f32::abs).fold(0.0, f32::max);
+                        if !far.is_finite() || far > MAX_EXTENT {
+                            return Err(format!(
+                                "the SVG has a shape reaching {far:.0} px from the origin; \
+                                 the most drawn is {MAX_EXTENT:.0} px"
+                            ));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
 /// What will not be drawn: images (never loaded) and text (no fonts).
 fn notes(doc: &usvg::roxmltree::Document) -> Vec<String> {
     let count = |name: &str| {
@@ -203,6 +261,13 @@ fn notes(doc: &usvg::roxmltree::Document) -> Vec<String> {
         notes.push(format!(
             "{images} <image> element{} not drawn: linked and embedded images are not read",
             if images == 1 { "" } else { "s" }
+        ));
+    }
+    let filters = count("filter");
+    if filters > 0 {
+        notes.push(format!(
+            "{filters} filter effect{} not applied: filters are not drawn",
+            if filters == 1 { "" } else { "s" }
         ));
     }
     let texts = count("text");
@@ -341,6 +406,64 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("not UTF-8"), "{e}");
+    }
+
+    #[test]
+    fn shapes_far_beyond_the_canvas_are_refused() {
+        // Found by the `svg` fuzz target: a filled circle of radius 1e21
+        // made the rasterizer index out of bounds.
+        for r in ["1e10", "1000000000000000000002"] {
+            let svg = format!(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 120 90"><circle cx="59" cy="45" r="{r}"/></svg>"#
+            );
+            let e = render(&svg).unwrap_err().to_string();
+            assert!(e.contains("the most drawn is 1000000 px"), "{e}");
+        }
+        // Also inside a pattern, and through a transform.
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><defs>
+            <pattern id="p" width="8" height="8" patternUnits="userSpaceOnUse">
+            <rect width="1e12" height="2"/></pattern></defs>
+            <rect width="64" height="64" fill="url(#p)"/></svg>"#;
+        assert!(render(svg).is_err());
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">
+            <g transform="scale(1e9)"><rect width="1" height="1"/></g></svg>"#;
+        assert!(render(svg).is_err());
+        // A big but sane background is fine.
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">
+            <rect x="-5000" y="-5000" width="10000" height="10000" fill="white"/></svg>"#;
+        assert!(render(svg).is_ok());
+    }
+
+    #[test]
+    fn filters_are_not_applied_and_use_bombs_are_refused() {
+        let blur = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="400" height="400">
+               <filter id="f"><feGaussianBlur stdDeviation="100000"/>
+               <feMorphology radius="1000"/><feTurbulence numOctaves="1000"/></filter>{}</svg>"#,
+            r#"<rect width="10" height="10" filter="url(#f)"/>"#.repeat(50)
+        );
+        let t = std::time::Instant::now();
+        let art = render(&blur).unwrap();
+        assert!(t.elapsed().as_secs_f32() < 5.0);
+        assert_eq!(ink(&art), 100, "the rect, unblurred");
+        assert_eq!(
+            art.notes,
+            ["1 filter effect not applied: filters are not drawn"]
+        );
+        // Eleven levels of ten <use> each: 10^11 rectangles.
+        let mut bomb = String::from(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="64" height="64"><defs><rect id="a0" width="1" height="1"/>"#,
+        );
+        for i in 1..12 {
+            bomb.push_str(&format!(r#"<g id="a{i}">"#));
+            for j in 0..10 {
+                bomb.push_str(&format!(r##"<use xlink:href="#a{}" x="{j}"/>"##, i - 1));
+            }
+            bomb.push_str("</g>");
+        }
+        bomb.push_str(r##"</defs><use xlink:href="#a11"/></svg>"##);
+        let e = render(&bomb).unwrap_err().to_string();
+        assert!(e.contains("expands (through <use>)"), "{e}");
     }
 
     #[test]

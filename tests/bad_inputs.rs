@@ -1039,6 +1039,35 @@ fn svg_over_the_size_and_node_limits() {
         1,
         &["100000×100000", "longest side accepted is 16384"],
     );
+    let mut bomb = String::from(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="64" height="64"><defs><rect id="a0" width="1" height="1"/>"#,
+    );
+    for i in 1..12 {
+        bomb.push_str(&format!(r#"<g id="a{i}">"#));
+        for j in 0..10 {
+            bomb.push_str(&format!(r##"<use xlink:href="#a{}" x="{j}"/>"##, i - 1));
+        }
+        bomb.push_str("</g>");
+    }
+    bomb.push_str(r##"</defs><use xlink:href="#a11"/></svg>"##);
+    let f = put(&dir, "bomb.svg", &bomb);
+    portrait_refused(
+        &dir,
+        os(f),
+        1,
+        &["expands (through <use>) to more than 1000000 nodes"],
+    );
+    let f = put(
+        &dir,
+        "far.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><circle r="1e10"/></svg>"#,
+    );
+    portrait_refused(
+        &dir,
+        os(f),
+        1,
+        &["reaching 10000000000 px", "most drawn is 1000000 px"],
+    );
     let f = put(
         &dir,
         "tiny.svg",
