@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
-use linemorph::face::{align_to, is_aligned, layout_from_face, refine_eyes};
+use linemorph::face::{align_to, is_aligned, layout_from_face, refine_eyes, Outside};
 use linemorph::morph::{correspondences, frame_bilevel, frame_grey};
 use linemorph::portrait::{
     analyze, fit_params, line_art_scene, portrait_scene, style_lod, AnalysisOptions,
@@ -158,7 +158,13 @@ fn aligned(a: &LoadedPhoto, b: LoadedPhoto) -> LoadedPhoto {
     if is_aligned((aw, ah), a.layout.face, b.rgb.dimensions(), b.layout.face) {
         return b;
     }
-    let (rgb, face) = align_to(&b.rgb, b.layout.face, a.layout.face, aw, ah);
+    // Line art is read on white paper, so that is what surrounds it.
+    let outside = if b.art {
+        Outside::Paper([255, 255, 255])
+    } else {
+        Outside::Mirror
+    };
+    let (rgb, face) = align_to(&b.rgb, b.layout.face, a.layout.face, aw, ah, outside);
     let y = luma(&rgb);
     let layout = refine_eyes(&layout_from_face(face, aw, ah), &y);
     LoadedPhoto {

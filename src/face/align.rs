@@ -19,17 +19,30 @@ pub fn is_aligned(a_size: (u32, u32), a_face: Rect, b_size: (u32, u32), b_face: 
         && (a_face.w as f32 - b_face.w as f32).abs() <= tol
 }
 
+/// What fills the part of the frame that B does not cover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outside {
+    /// B mirrored at its border: for photos, whose lines and shading it
+    /// continues, so the two-tone image gets no straight edge or streak of
+    /// its own there (a solid colour or repeated last row would make one).
+    Mirror,
+    /// Blank paper of this colour: for line art, which mirroring would
+    /// give a second copy of every line near the border.
+    Paper([u8; 3]),
+}
+
 /// Photo B resampled (bilinear) into a `width × height` frame so that
 /// `b_face` lands on `a_face`: a uniform scale by the ratio of the face
 /// widths, then a translation of the face centres. Pixels that come from
-/// outside B mirror B at its border. Returns the image and where B's face now is.
-/// Cost: O(output pixels).
+/// outside B are filled as `outside` says. Returns the image and where B's
+/// face now is. Cost: O(output pixels).
 pub fn align_to(
     b: &RgbImage,
     b_face: Rect,
     a_face: Rect,
     width: u32,
     height: u32,
+    outside: Outside,
 ) -> (RgbImage, Rect) {
     let s = a_face.w as f32 / b_face.w.max(1) as f32;
     let (acx, acy) = (
@@ -44,9 +57,6 @@ pub fn align_to(
     let sample = |x: f32, y: f32, c: usize| -> f32 {
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
-        // Mirroring B at its border, rather than padding with a colour or
-        // repeating the last row, continues its lines and shading, so the
-        // two-tone image gets no straight edge or streak of its own there.
         let reflect = |v: f32, n: f32| {
             let v = if v < 0.0 {
                 -v - 1.0
@@ -57,7 +67,10 @@ pub fn align_to(
             };
             v.clamp(0.0, n - 1.0) as u32
         };
-        let get = |xi: f32, yi: f32| b.get_pixel(reflect(xi, bw), reflect(yi, bh)).0[c] as f32;
+        let get = |xi: f32, yi: f32| match outside {
+            Outside::Paper(p) if xi < 0.0 || yi < 0.0 || xi >= bw || yi >= bh => p[c] as f32,
+            _ => b.get_pixel(reflect(xi, bw), reflect(yi, bh)).0[c] as f32,
+        };
         let top = get(x0, y0) * (1.0 - fx) + get(x0 + 1.0, y0) * fx;
         let bot = get(x0, y0 + 1.0) * (1.0 - fx) + get(x0 + 1.0, y0 + 1.0) * fx;
         top * (1.0 - fy) + bot * fy
@@ -102,7 +115,7 @@ mod tests {
             w: 20,
             h: 20,
         };
-        let (img, face) = align_to(&b, bf, af, 80, 60);
+        let (img, face) = align_to(&b, bf, af, 80, 60, Outside::Mirror);
         assert_eq!(face, af);
         assert_eq!(img.get_pixel(40, 30).0, [0, 0, 0]);
         assert_eq!(img.get_pixel(25, 30).0, [200, 200, 200]);
@@ -111,6 +124,13 @@ mod tests {
             [200, 200, 200],
             "outside B repeats its border"
         );
+        let (paper, _) = align_to(&b, bf, af, 80, 60, Outside::Paper([255, 250, 240]));
+        assert_eq!(
+            paper.get_pixel(1, 1).0,
+            [255, 250, 240],
+            "outside B is paper"
+        );
+        assert_eq!(paper.get_pixel(40, 30).0, [0, 0, 0]);
         assert!(is_aligned((80, 60), af, (80, 60), face));
         assert!(!is_aligned((80, 60), af, (40, 40), bf));
     }

@@ -9,7 +9,7 @@ mod detect;
 mod layout;
 mod regions;
 
-pub use align::{align_to, is_aligned};
+pub use align::{align_to, is_aligned, Outside};
 pub use detect::detect_face;
 pub use layout::{layout_from_face, refine_eyes};
 pub use regions::{parse_regions, regions_json};
