@@ -7,8 +7,9 @@ use std::time::Instant;
 use clap::Args;
 
 use linemorph::face::regions_json;
-use linemorph::portrait::{analyze, portrait_drawing, style_lod, AnalysisOptions};
+use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod, AnalysisOptions};
 use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
 use linemorph::render::{regions_overlay, View};
 use linemorph::style::{builtin, builtin_names};
@@ -109,6 +110,30 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             analysis.threshold,
             start.elapsed().as_secs_f64(),
             a.out.display()
+        );
+    }
+    // Line art as input: the second photo's line drawing, read back from
+    // its SVG and restyled.
+    if let Some(stem) = photos.last().and_then(|p| p.file_stem()) {
+        let stem = stem.to_string_lossy();
+        let svg = a.out.join(format!("{stem}.line-drawing.svg"));
+        let art = load(&PhotoArgs {
+            photo: svg.clone(),
+            face: None,
+            regions: None,
+        })?;
+        let style = builtin("pen-and-ink")
+            .ok_or_else(|| CliError::internal("built-in style pen-and-ink is missing".into()))?;
+        let drawing = style_scene(&line_art_scene(&art.luma, &style), &style);
+        let (w, h) = art.rgb.dimensions();
+        let pixmap = render_drawing(&drawing, View::whole(w, h))
+            .ok_or_else(|| CliError::internal("cannot render".into()))?;
+        let out = a.out.join(format!("{stem}.line-drawing.restyled.png"));
+        write_atomic(&out, &png_bytes(&to_rgb(&pixmap))?)?;
+        println!(
+            "line art {} restyled in pen-and-ink -> {}",
+            svg.display(),
+            out.display()
         );
     }
     // The bundled expression pair, morphed.

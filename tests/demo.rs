@@ -1,0 +1,53 @@
+//! The quick-start command: `linemorph demo` on the bundled samples writes
+//! every promised file, and each one decodes.
+
+mod common;
+
+use common::{ok, scratch};
+
+#[test]
+fn demo_writes_every_output() {
+    let dir = scratch("demo");
+    let samples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("samples");
+    let out = ok(&[
+        "demo".as_ref(),
+        "--samples".as_ref(),
+        samples.as_os_str(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    let report = String::from_utf8_lossy(&out.stdout);
+    let stems = [
+        "astronaut",
+        "freckles",
+        "grace_hopper",
+        "woman_crying",
+        "woman_sad",
+        "woman_smile",
+    ];
+    for stem in stems {
+        assert!(report.contains(&format!("{stem}: ")), "{report}");
+        for style in ["line-drawing", "pen-and-ink", "two-tone"] {
+            let svg = std::fs::read_to_string(dir.join(format!("{stem}.{style}.svg"))).unwrap();
+            usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
+            image::open(dir.join(format!("{stem}.{style}.png"))).unwrap();
+        }
+        image::open(dir.join(format!("{stem}.regions.png"))).unwrap();
+        for json in ["regions.json", "flrec.json"] {
+            let text = std::fs::read_to_string(dir.join(format!("{stem}.{json}"))).unwrap();
+            serde_json::from_str::<serde_json::Value>(&text).unwrap();
+        }
+    }
+    image::open(dir.join("woman_smile.line-drawing.restyled.png")).unwrap();
+    let morph = std::fs::read_to_string(dir.join("morph.svg")).unwrap();
+    assert!(morph.contains("<animate"));
+    let gif = std::fs::File::open(dir.join("morph.gif")).unwrap();
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::Indexed);
+    let mut dec = opts.read_info(gif).unwrap();
+    let mut frames = 0;
+    while dec.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 61);
+}
