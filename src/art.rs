@@ -14,7 +14,7 @@
 use image::RgbImage;
 
 use crate::photo::DecodeLimits;
-use crate::{Error, Limit};
+use crate::{Error, Limit, SvgLimit};
 
 /// Limits on an SVG document, checked before it is converted or rendered.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,12 +70,16 @@ pub fn looks_like_svg(data: &[u8]) -> bool {
 /// render at worst.
 pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Result<Art, Error> {
     let bad = |m: String| Error::Svg(m);
+    let over = |limit, message| Error::SvgLimit { limit, message };
     if data.len() as u64 > limits.max_bytes {
-        return Err(bad(format!(
-            "the SVG is {} bytes; the most accepted is {} bytes",
-            data.len(),
-            limits.max_bytes
-        )));
+        return Err(over(
+            SvgLimit::Bytes,
+            format!(
+                "the SVG is {} bytes; the most accepted is {} bytes",
+                data.len(),
+                limits.max_bytes
+            ),
+        ));
     }
     let text = std::str::from_utf8(data).map_err(|e| {
         bad(format!(
@@ -91,18 +95,20 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         // No external entities: nothing outside the document is read.
         entity_resolver: None,
     };
-    let doc = usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| {
-        bad(match e {
-            usvg::roxmltree::Error::NodesLimitReached => format!(
-                "the SVG has more than {} XML nodes, the most accepted",
-                limits.max_nodes
+    let doc =
+        usvg::roxmltree::Document::parse_with_options(text, xml_opt).map_err(|e| match e {
+            usvg::roxmltree::Error::NodesLimitReached => over(
+                SvgLimit::Nodes,
+                format!(
+                    "the SVG has more than {} XML nodes, the most accepted",
+                    limits.max_nodes
+                ),
             ),
             usvg::roxmltree::Error::DtdDetected => {
-                "the SVG has a <!DOCTYPE> with a DTD, which is not read; remove it".to_string()
+                bad("the SVG has a <!DOCTYPE> with a DTD, which is not read; remove it".to_string())
             }
-            e => format!("the SVG is not well-formed XML: {e}"),
-        })
-    })?;
+            e => bad(format!("the SVG is not well-formed XML: {e}")),
+        })?;
     let root = doc.root_element();
     if root.tag_name().name() != "svg" {
         return Err(bad(format!(
@@ -110,7 +116,7 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
             root.tag_name().name()
         )));
     }
-    check_depth(&doc, limits.max_depth).map_err(bad)?;
+    check_depth(&doc, limits.max_depth).map_err(|m| over(SvgLimit::Depth, m))?;
     let notes = notes(&doc);
 
     let opt = usvg::Options {
@@ -128,18 +134,19 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         style_sheet: Some("* { filter: none !important; }".to_string()),
         ..usvg::Options::default()
     };
-    let tree = usvg::Tree::from_xmltree(&doc, &opt).map_err(|e| {
-        bad(match e {
-            usvg::Error::InvalidSize => {
-                "the SVG has no usable size: give it width and height, or a viewBox".to_string()
-            }
-            usvg::Error::ElementsLimitReached
-            | usvg::Error::ParsingFailed(usvg::roxmltree::Error::NodesLimitReached) => format!(
+    let tree = usvg::Tree::from_xmltree(&doc, &opt).map_err(|e| match e {
+        usvg::Error::InvalidSize => {
+            bad("the SVG has no usable size: give it width and height, or a viewBox".to_string())
+        }
+        usvg::Error::ElementsLimitReached
+        | usvg::Error::ParsingFailed(usvg::roxmltree::Error::NodesLimitReached) => over(
+            SvgLimit::Nodes,
+            format!(
                 "the SVG expands (through <use>) to more than {} nodes, the most accepted",
                 limits.max_nodes
             ),
-            e => format!("cannot read the SVG: {e}"),
-        })
+        ),
+        e => bad(format!("cannot read the SVG: {e}")),
     })?;
     drop(doc);
     check_extent(tree.root()).map_err(bad)?;

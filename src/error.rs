@@ -48,12 +48,32 @@ pub enum Error {
     /// A regions file is malformed or does not fit the photo.
     #[error("bad regions file: {0}")]
     Regions(String),
-    /// An SVG input is malformed, exceeds a limit, or cannot be drawn.
+    /// An SVG input is malformed or cannot be drawn.
     #[error("{0}")]
     Svg(String),
+    /// An SVG input exceeds one of its limits (checked before the work it
+    /// protects).
+    #[error("{message}")]
+    SvgLimit {
+        /// Which limit.
+        limit: SvgLimit,
+        /// What the document has and what is accepted.
+        message: String,
+    },
     /// Encoding an output image failed.
     #[error("cannot encode the image: {0}")]
     Encode(String),
+}
+
+/// An SVG limit that a document exceeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SvgLimit {
+    /// The file's size in bytes.
+    Bytes,
+    /// The number of XML nodes, as written or as `<use>` expands them.
+    Nodes,
+    /// The nesting depth of elements.
+    Depth,
 }
 
 /// A decoding limit that an image exceeds, with the limit and what the image

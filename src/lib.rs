@@ -24,4 +24,4 @@ pub mod scene;
 pub mod stroke_morph;
 pub mod style;
 
-pub use error::{Error, Limit};
+pub use error::{Error, Limit, SvgLimit};

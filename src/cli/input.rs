@@ -16,6 +16,7 @@ use linemorph::photo::{decode, DecodeLimits, Limit};
 use linemorph::portrait::{AnalysisOptions, ThresholdSource};
 use linemorph::raster::edges::{EdgeOperator, EdgeParams};
 use linemorph::raster::luma::luma;
+use linemorph::SvgLimit;
 
 use super::CliError;
 
@@ -384,15 +385,15 @@ pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), 
             ));
         }
         let art = render_svg(&bytes, &limits.svg, &limits.decode).map_err(|e| {
-            let msg = e.to_string();
-            let hint = if msg.contains("XML nodes") {
-                flag_hint("--max-svg-nodes N")
-            } else if msg.contains("deep") {
-                flag_hint("--max-svg-depth N")
-            } else {
-                size_hint(&e, &flag_hint)
+            let hint = match &e {
+                linemorph::Error::SvgLimit { limit, .. } => flag_hint(match limit {
+                    SvgLimit::Bytes => "--max-svg-size MB",
+                    SvgLimit::Nodes => "--max-svg-nodes N",
+                    SvgLimit::Depth => "--max-svg-depth N",
+                }),
+                _ => size_hint(&e, &flag_hint),
             };
-            CliError::io(path, format!("{msg}{hint}"))
+            CliError::io(path, format!("{e}{hint}"))
         })?;
         for note in &art.notes {
             eprintln!("linemorph: {}: warning: {note}", path.display());
