@@ -49,7 +49,7 @@ pub struct Art {
     /// The drawing on white, one pixel per SVG user unit (CSS pixel).
     pub rgb: RgbImage,
     /// What was not drawn, one sentence each (linked or embedded images,
-    /// text), for the caller to show as warnings.
+    /// text, filters), for the caller to show as warnings.
     pub notes: Vec<String>,
 }
 
@@ -134,22 +134,29 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         style_sheet: Some("* { filter: none !important; }".to_string()),
         ..usvg::Options::default()
     };
-    let tree = usvg::Tree::from_xmltree(&doc, &opt).map_err(|e| match e {
-        usvg::Error::InvalidSize => {
-            bad("the SVG has no usable size: give it width and height, or a viewBox".to_string())
-        }
-        usvg::Error::ElementsLimitReached
-        | usvg::Error::ParsingFailed(usvg::roxmltree::Error::NodesLimitReached) => over(
-            SvgLimit::Nodes,
-            format!(
-                "the SVG expands (through <use>) to more than {} nodes, the most accepted",
-                limits.max_nodes
-            ),
-        ),
-        e => bad(format!("cannot read the SVG: {e}")),
-    })?;
+    let tree =
+        guarded("converting it", || usvg::Tree::from_xmltree(&doc, &opt))?.map_err(
+            |e| match e {
+                usvg::Error::InvalidSize => bad(
+                    "the SVG has no usable size: give it width and height, or a viewBox"
+                        .to_string(),
+                ),
+                // usvg's own caps on what `<use>` expands to: a fixed 1 000 000
+                // elements, and our depth (plus one). Only the depth can be raised.
+                usvg::Error::ElementsLimitReached
+                | usvg::Error::ParsingFailed(usvg::roxmltree::Error::NodesLimitReached) => over(
+                    SvgLimit::Depth,
+                    format!(
+                        "the SVG's <use> references expand to more than 1000000 elements \
+                 or nest more than {} deep",
+                        limits.max_depth
+                    ),
+                ),
+                e => bad(format!("cannot read the SVG: {e}")),
+            },
+        )?;
     drop(doc);
-    check_extent(tree.root()).map_err(bad)?;
+    check_extent(tree.root(), 1.0, size).map_err(bad)?;
 
     let s = tree.size();
     let (fw, fh) = (s.width().ceil(), s.height().ceil());
@@ -183,11 +190,31 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
     );
     // Opaque paper under everything, so the premultiplied pixels are the
     // colours themselves.
-    let rgb = RgbImage::from_fn(w, h, |x, y| {
-        let p = pixmap.pixels()[(y * w + x) as usize];
-        image::Rgb([p.red(), p.green(), p.blue()])
-    });
+    let raw = pixmap
+        .pixels()
+        .iter()
+        .flat_map(|p| [p.red(), p.green(), p.blue()])
+        .collect();
+    let rgb =
+        RgbImage::from_raw(w, h, raw).ok_or_else(|| bad(format!("cannot make a {w}×{h} image")))?;
     Ok(Art { rgb, notes })
+}
+
+/// Runs a call into usvg or resvg, turning a panic there into an error.
+/// Those are bugs in them that a hostile document can reach (a mask
+/// 1e38 wide in object units overflows usvg's region arithmetic), and this
+/// library does not panic on any input. A panic hook still sees it.
+fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|p| {
+        let why = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        Error::Svg(format!(
+            "the SVG renderer failed {what} ({why}); the drawing has values too extreme to draw"
+        ))
+    })
 }
 
 /// Refuses documents nested deeper than `max_depth` elements. Iterative, so
@@ -216,35 +243,35 @@ fn check_depth(doc: &usvg::roxmltree::Document, max_depth: u32) -> Result<(), St
 pub const MAX_EXTENT: f32 = 1e6;
 
 /// Refuses a drawing with a shape beyond [`MAX_EXTENT`], in the main tree
-/// or in any clip path, mask or pattern. Groups are walked with a stack;
-/// only those sub-trees recurse, as deep as they nest.
-fn check_extent(root: &usvg::Group) -> Result<(), String> {
+/// or in any clip path, mask or pattern, or with a pattern whose tile would
+/// be drawn larger than `size` allows (resvg draws each tile into a canvas
+/// of its own, at the tile's size times the scale it is painted at: a
+/// 100000 px tile would be a 40 GB allocation, which aborts). `scale` is
+/// the scale the group is drawn at: 1 for the drawing, the tile's for a
+/// pattern's content. Groups are walked with a stack; clip paths, masks and
+/// patterns recurse, as deep as they nest.
+fn check_extent(root: &usvg::Group, scale: f32, size: &DecodeLimits) -> Result<(), String> {
     let mut stack = vec![root];
     while let Some(group) = stack.pop() {
-        let mut result = Ok(());
         for node in group.children() {
-            node.subroots(|sub| {
-                if result.is_ok() {
-                    result = check_extent(sub);
-                }
-            });
-            result.clone()?;
             match node {
-                usvg::Node::Group(g) => stack.push(g),
+                usvg::Node::Group(g) => {
+                    let mut result = Ok(());
+                    node.subroots(|sub| {
+                        if result.is_ok() {
+                            result = check_extent(sub, scale, size);
+                        }
+                    });
+                    result?;
+                    stack.push(g);
+                }
                 usvg::Node::Path(p) => {
-                    let local = p.data().bounds();
-                    let boxes = [
-                        Some((local.left(), local.top(), local.right(), local.bottom())),
-                        p.abs_stroke_bounding_box()
-                            .map(|r| (r.left(), r.top(), r.right(), r.bottom())),
-                    ];
-                    for (l, t, r, b) in boxes.into_iter().flatten() {
-                        let far = [l, t, r, b].into_iter().map(f32::abs).fold(0.0, f32::max);
-                        if !far.is_finite() || far > MAX_EXTENT {
-                            return Err(format!(
-                                "the SVG has a shape reaching {far:.0} px from the origin; \
-                                 the most drawn is {MAX_EXTENT:.0} px"
-                            ));
+                    check_path_extent(p, scale)?;
+                    let paints = [p.fill().map(|f| f.paint()), p.stroke().map(|s| s.paint())];
+                    for paint in paints.into_iter().flatten() {
+                        if let usvg::Paint::Pattern(pattern) = paint {
+                            let tile = tile_scale(p, pattern, scale, size)?;
+                            check_extent(pattern.root(), tile, size)?;
                         }
                     }
                 }
@@ -253,6 +280,60 @@ fn check_extent(root: &usvg::Group) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Refuses a path reaching beyond [`MAX_EXTENT`] once drawn at `scale`.
+fn check_path_extent(p: &usvg::Path, scale: f32) -> Result<(), String> {
+    let local = p.data().bounds();
+    let boxes = [
+        Some((local.left(), local.top(), local.right(), local.bottom())),
+        p.abs_stroke_bounding_box()
+            .map(|r| (r.left(), r.top(), r.right(), r.bottom())),
+    ];
+    for (l, t, r, b) in boxes.into_iter().flatten() {
+        let far = [l, t, r, b].into_iter().map(f32::abs).fold(0.0, f32::max) * scale;
+        if !far.is_finite() || far > MAX_EXTENT {
+            return Err(format!(
+                "the SVG has a shape reaching {far:.0} px from the origin; \
+                 the most drawn is {MAX_EXTENT:.0} px"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The scale a pattern's tile is drawn at when it paints `path` (as resvg
+/// computes it, the larger axis), after checking the tile's canvas against
+/// the size limits.
+fn tile_scale(
+    path: &usvg::Path,
+    pattern: &usvg::Pattern,
+    scale: f32,
+    size: &DecodeLimits,
+) -> Result<f32, String> {
+    let (sx, sy) = path
+        .abs_transform()
+        .pre_concat(pattern.transform())
+        .get_scale();
+    let s = scale * sx.max(sy);
+    let rect = pattern.rect();
+    let (w, h) = (rect.width() * s, rect.height() * s);
+    let fits = w.is_finite()
+        && h.is_finite()
+        && w.round() <= size.max_side as f32
+        && h.round() <= size.max_side as f32
+        && (w.round() as u64 * h.round() as u64) <= size.max_pixels
+        && (w.round() as u64 * h.round() as u64).saturating_mul(4) <= size.max_alloc;
+    if !fits {
+        return Err(format!(
+            "the SVG has a pattern whose tile would be drawn at {w:.0}×{h:.0} pixels; \
+             the most accepted is {} pixels a side, {} pixels and {} MiB",
+            size.max_side,
+            size.max_pixels,
+            size.max_alloc >> 20
+        ));
+    }
+    Ok(s)
 }
 
 /// What will not be drawn: images (never loaded) and text (no fonts).
@@ -386,9 +467,10 @@ mod tests {
                 r#"<!DOCTYPE svg [<!ENTITY a "aaaa">]><svg xmlns="http://www.w3.org/2000/svg"/>"#,
                 "DTD",
             ),
+            // With no size at all, usvg takes the content's: here 5×5.
             (
                 r#"<svg xmlns="http://www.w3.org/2000/svg"><rect width="5" height="5"/></svg>"#,
-                "",
+                "the image is 5×5 pixels",
             ),
             (
                 r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"/>"#,
@@ -400,11 +482,8 @@ mod tests {
             ),
         ];
         for (svg, want) in cases {
-            match render(svg) {
-                Err(e) => assert!(e.to_string().contains(want), "{svg}: {e}"),
-                // usvg's default size (100×100) applies with no size at all.
-                Ok(art) => assert!(want.is_empty(), "{svg}: {:?}", art.rgb.dimensions()),
-            }
+            let e = render(svg).unwrap_err().to_string();
+            assert!(e.contains(want), "{svg}: {e}");
         }
         let e = render_svg(
             b"\xff\xfe<svg/>",
@@ -431,7 +510,20 @@ mod tests {
             <pattern id="p" width="8" height="8" patternUnits="userSpaceOnUse">
             <rect width="1e12" height="2"/></pattern></defs>
             <rect width="64" height="64" fill="url(#p)"/></svg>"#;
-        assert!(render(svg).is_err());
+        let e = render(svg).unwrap_err().to_string();
+        assert!(e.contains("the most drawn is 1000000 px"), "{e}");
+        // A tile drawn at 100000² (or scaled up to it) would be a 40 GB
+        // canvas: refused before it is drawn.
+        for (w, t) in [("100000", ""), ("10", r#" patternTransform="scale(1e7)""#)] {
+            let svg = format!(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><defs>
+                <pattern id="p" width="{w}" height="{w}" patternUnits="userSpaceOnUse"{t}>
+                <rect width="1" height="1"/></pattern></defs>
+                <rect width="64" height="64" fill="url(#p)"/></svg>"#
+            );
+            let e = render(&svg).unwrap_err().to_string();
+            assert!(e.contains("pattern whose tile would be drawn at"), "{e}");
+        }
         let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64">
             <g transform="scale(1e9)"><rect width="1" height="1"/></g></svg>"#;
         assert!(render(svg).is_err());
@@ -458,19 +550,21 @@ mod tests {
             ["1 filter effect not applied: filters are not drawn"]
         );
         // Eleven levels of ten <use> each: 10^11 rectangles.
-        let mut bomb = String::from(
-            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="64" height="64"><defs><rect id="a0" width="1" height="1"/>"#,
-        );
-        for i in 1..12 {
-            bomb.push_str(&format!(r#"<g id="a{i}">"#));
-            for j in 0..10 {
-                bomb.push_str(&format!(r##"<use xlink:href="#a{}" x="{j}"/>"##, i - 1));
-            }
-            bomb.push_str("</g>");
-        }
-        bomb.push_str(r##"</defs><use xlink:href="#a11"/></svg>"##);
-        let e = render(&bomb).unwrap_err().to_string();
-        assert!(e.contains("expands (through <use>)"), "{e}");
+        let bomb = include_str!("../tests/data/use-bomb.svg");
+        let e = render(bomb).unwrap_err().to_string();
+        assert!(e.contains("<use> references expand"), "{e}");
+    }
+
+    #[test]
+    fn a_panic_inside_usvg_is_an_error() {
+        // Found by the never-panics proptest: a mask 1e38 wide, in units of
+        // its element's box, overflows inside usvg's mask conversion.
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="24" height="24">
+            <g transform="scale(20.1)"><mask id="m" width="1e38" height="1e38">
+            <circle r="24.5"/></mask>
+            <rect width="90" height="90" mask="url(#m)"/></g></svg>"#;
+        let e = render(svg).unwrap_err().to_string();
+        assert!(e.contains("the SVG renderer failed converting it"), "{e}");
     }
 
     #[test]

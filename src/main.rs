@@ -67,6 +67,8 @@ fn clap_message(e: &clap::Error) -> String {
 
 fn main() {
     // A panic is a bug, but the user still gets one line and exit code 1.
+    // The hook only records it: a panic the library catches itself (one
+    // inside the SVG renderer, reported as an error) must print nothing.
     panic::set_hook(Box::new(|info| {
         let what = info
             .payload()
@@ -78,10 +80,10 @@ fn main() {
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))
             .unwrap_or_default();
-        eprintln!(
+        *LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()) = Some(format!(
             "linemorph: internal error: {}{at} (this is a bug; please report it)",
             one_line(&what)
-        );
+        ));
     }));
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
@@ -101,6 +103,14 @@ fn main() {
             eprintln!("{}", one_line(&e.to_string()));
             std::process::exit(e.code);
         }
-        Err(_) => std::process::exit(1),
+        Err(_) => {
+            if let Some(line) = LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()).take() {
+                eprintln!("{line}");
+            }
+            std::process::exit(1)
+        }
     }
 }
+
+/// The last panic's one-line report, printed if it reaches `main`.
+static LAST_PANIC: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);

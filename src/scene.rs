@@ -158,13 +158,16 @@ fn fitted_regions(
 }
 
 /// How wide a line of line art may be before it counts as a filled area:
-/// ink more than this many pixels from paper is the core of a fill. Lines
-/// up to twice as wide (5 px) are drawn as strokes.
+/// ink more than this many pixels from paper is the core of a fill. On the
+/// pixel grid that makes ink up to 4 pixels across a line (its middle is at
+/// most 2 pixels from paper) and ink 5 or more across a fill; a line drawn
+/// 4 px wide between pixel rows inks 5 and so counts as fill.
 pub const ART_LINE_RADIUS: f32 = 2.5;
 
 /// The scene of line art (ink on paper, as rendered from an SVG drawing):
-/// filled areas (ink deeper than [`ART_LINE_RADIUS`] and what lies within
-/// that radius of it, an opening) become regions, and the rest, the lines,
+/// filled areas (ink deeper than [`ART_LINE_RADIUS`], and the ink within
+/// one pixel more than that radius of it: an opening that keeps a fill's
+/// anti-aliased rim) become regions, and the rest, the lines,
 /// are thinned, tracked and fitted into strokes that belong to no window.
 /// Slivers the opening leaves at a fill's corners (chains shorter than two
 /// radii and dots, within two pixels of a fill's core's reach) are dropped. Cost: two exact distance

@@ -1039,24 +1039,38 @@ fn svg_over_the_size_and_node_limits() {
         1,
         &["100000×100000", "longest side accepted is 16384"],
     );
-    let mut bomb = String::from(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="64" height="64"><defs><rect id="a0" width="1" height="1"/>"#,
-    );
-    for i in 1..12 {
-        bomb.push_str(&format!(r#"<g id="a{i}">"#));
-        for j in 0..10 {
-            bomb.push_str(&format!(r##"<use xlink:href="#a{}" x="{j}"/>"##, i - 1));
-        }
-        bomb.push_str("</g>");
-    }
-    bomb.push_str(r##"</defs><use xlink:href="#a11"/></svg>"##);
+    let bomb = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/use-bomb.svg"),
+    )
+    .unwrap();
     let f = put(&dir, "bomb.svg", &bomb);
     portrait_refused(
         &dir,
         os(f),
         1,
-        &["expands (through <use>) to more than 1000000 nodes"],
+        &["<use> references expand to more than 1000000 elements or nest more than 256 deep"],
     );
+    let f = put(
+        &dir,
+        "tile.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><defs><pattern id="p" width="100000" height="100000" patternUnits="userSpaceOnUse"><rect width="1" height="1"/></pattern></defs><rect width="64" height="64" fill="url(#p)"/></svg>"#,
+    );
+    portrait_refused(
+        &dir,
+        os(f),
+        1,
+        &[
+            "pattern whose tile would be drawn at 100000×100000 pixels",
+            "16384 pixels a side",
+        ],
+    );
+    // A bug inside usvg (an overflow in its mask arithmetic), caught.
+    let f = put(
+        &dir,
+        "mask.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><mask id="m" width="1e38" height="1e38"><circle r="24.5"/></mask><rect width="90" height="90" mask="url(#m)"/></svg>"#,
+    );
+    portrait_refused(&dir, os(f), 1, &["the SVG renderer failed converting it"]);
     let f = put(
         &dir,
         "far.svg",
@@ -1169,19 +1183,23 @@ fn a_second_output_that_cannot_be_written_leaves_the_first_untouched() {
         "taken: ",
         &["cannot write"],
     );
-    // Two outputs naming one file are refused before any work.
-    refused(
-        &dir,
-        &[
-            os("portrait"),
-            p,
-            os("-o"),
-            os("out.svg"),
-            os("--flrec"),
-            os("./out.svg"),
-        ],
-        2,
-        "./out.svg: ",
-        &["two outputs name the same file"],
-    );
+    // Two outputs naming one file are refused before any work, whether it
+    // exists or not.
+    for name in ["out.svg", "new.svg"] {
+        let other = format!("./{name}");
+        refused(
+            &dir,
+            &[
+                os("portrait"),
+                p,
+                os("-o"),
+                os(name),
+                os("--flrec"),
+                os(&other),
+            ],
+            2,
+            &format!("{other}: "),
+            &["two outputs name the same file"],
+        );
+    }
 }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{ok, scratch};
+use common::{gif_frames, ok, scratch};
 
 #[test]
 fn demo_writes_every_output() {
@@ -41,13 +41,6 @@ fn demo_writes_every_output() {
     image::open(dir.join("woman_smile.line-drawing.restyled.png")).unwrap();
     let morph = std::fs::read_to_string(dir.join("morph.svg")).unwrap();
     assert!(morph.contains("<animate"));
-    let gif = std::fs::File::open(dir.join("morph.gif")).unwrap();
-    let mut opts = gif::DecodeOptions::new();
-    opts.set_color_output(gif::ColorOutput::Indexed);
-    let mut dec = opts.read_info(gif).unwrap();
-    let mut frames = 0;
-    while dec.read_next_frame().unwrap().is_some() {
-        frames += 1;
-    }
+    let frames = gif_frames(&dir.join("morph.gif"));
     assert_eq!(frames, 61);
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{ok, sample, scratch};
+use common::{gif_frames, ok, sample, scratch};
 use linemorph::raster::dt::feature_transform;
 use linemorph::raster::Bitmap;
 
@@ -84,7 +84,7 @@ fn svg_portraits_read_back_as_line_art_draw_the_same() {
         );
         let (ab, ba) = (near(&a, &b, 2.0), near(&b, &a, 2.0));
         eprintln!("{photo} line drawing read back: {ab:.4} of A's ink within 2 px of B's, {ba:.4} the other way");
-        assert!(ab >= 0.97 && ba >= 0.97, "{photo}: {ab} {ba}");
+        assert!(ab >= 0.995 && ba >= 0.995, "{photo}: {ab} {ba}");
         // Its strokes belong to no face window, so viewers never hide them.
         let svg = std::fs::read_to_string(dir.join("ld2.svg")).unwrap();
         let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
@@ -133,14 +133,7 @@ fn line_art_restyles_and_animates() {
         "-o",
         &d("ab.svg"),
     ]);
-    let file = std::fs::File::open(dir.join("ab.gif")).unwrap();
-    let mut opts = gif::DecodeOptions::new();
-    opts.set_color_output(gif::ColorOutput::Indexed);
-    let mut dec = opts.read_info(file).unwrap();
-    let mut frames = 0;
-    while dec.read_next_frame().unwrap().is_some() {
-        frames += 1;
-    }
+    let frames = gif_frames(&dir.join("ab.gif"));
     assert_eq!(frames, 5);
     let svg = std::fs::read_to_string(dir.join("ab.svg")).unwrap();
     assert!(svg.contains("<animate"));

@@ -341,17 +341,35 @@ fn svg_element() -> impl Strategy<Value = String> {
         }),
     ];
     shape.prop_recursive(4, 32, 6, |inner| {
-        (
-            proptest::collection::vec(inner, 0..6),
-            svg_number(),
-            svg_number(),
-        )
-            .prop_map(|(kids, a, b)| {
+        let kids = move || proptest::collection::vec(inner.clone(), 0..6);
+        prop_oneof![
+            (kids(), svg_number(), svg_number()).prop_map(|(kids, a, b)| {
                 format!(
                     r#"<g transform="rotate({a}) scale({b})" opacity="0.7">{}</g>"#,
                     kids.concat()
                 )
-            })
+            }),
+            // Paint servers and masks draw their content into canvases of
+            // their own, sized by their attributes.
+            (kids(), svg_number(), svg_number(), svg_number()).prop_map(|(kids, w, h, s)| {
+                format!(
+                    r#"<pattern id="p" width="{w}" height="{h}" patternUnits="userSpaceOnUse" patternTransform="scale({s})">{}</pattern><rect width="100" height="100" fill="url(#p)"/>"#,
+                    kids.concat()
+                )
+            }),
+            (kids(), svg_number()).prop_map(|(kids, w)| {
+                let k = kids.concat();
+                format!(
+                    r#"<mask id="m" width="{w}" height="{w}">{k}</mask><clipPath id="c">{k}</clipPath><rect width="90" height="90" mask="url(#m)" clip-path="url(#c)"/>"#
+                )
+            }),
+            (kids(), svg_number(), svg_number()).prop_map(|(kids, w, sw)| {
+                format!(
+                    r#"<marker id="k" markerWidth="{w}" markerHeight="{w}">{}</marker><path d="M5 5L50 50L90 10" stroke="black" stroke-width="{sw}" marker-start="url(#k)" marker-mid="url(#k)"/>"#,
+                    kids.concat()
+                )
+            }),
+        ]
     })
 }
 

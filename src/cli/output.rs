@@ -197,9 +197,12 @@ impl Drop for AtomicFile {
 }
 
 /// Several outputs of one command, written as one: each is written whole to
-/// its temporary beside its target, and only when every one is complete are
-/// they renamed into place. A failure while writing any of them (a full
-/// disk, a bad folder) leaves every target as it was.
+/// its temporary beside its target, and only when every one is complete and
+/// flushed to disk are they renamed into place, one after the other. A
+/// failure while writing any of them (a full disk, a bad folder) leaves
+/// every target as it was; only a rename failing after an earlier one
+/// succeeded (in practice, never: the folders were written to a moment
+/// before) would leave the outputs from two runs.
 #[derive(Default)]
 pub struct Staged {
     files: Vec<AtomicFile>,
@@ -209,6 +212,17 @@ impl Staged {
     /// Writes `bytes` to a temporary beside `path`, to be renamed over it by
     /// [`commit`](Staged::commit).
     pub fn add(&mut self, path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+        // Two temporaries for one target would share a name.
+        if self
+            .files
+            .iter()
+            .any(|f| resolve(&f.target) == resolve(path))
+        {
+            return Err(CliError::usage_at(
+                path,
+                "two outputs name the same file; give each its own name".into(),
+            ));
+        }
         let mut f = AtomicFile::create(path)?;
         f.file()
             .write_all(bytes)
@@ -237,23 +251,39 @@ impl Staged {
     }
 }
 
-/// Refuses two outputs of one command that name the same file.
+/// Refuses two outputs of one command that name the same file, however
+/// spelt (`out.svg`, `./out.svg`, a link to it), whether or not it exists
+/// yet.
 pub fn check_distinct(outputs: &[&Path]) -> Result<(), CliError> {
-    for (i, a) in outputs.iter().enumerate() {
-        for b in &outputs[i + 1..] {
-            let same = match (fs::canonicalize(a), fs::canonicalize(b)) {
-                (Ok(x), Ok(y)) => x == y,
-                _ => a == b,
-            };
-            if same {
+    let resolved: Vec<PathBuf> = outputs.iter().map(|p| resolve(p)).collect();
+    for (i, a) in resolved.iter().enumerate() {
+        for (j, b) in resolved.iter().enumerate().skip(i + 1) {
+            if a == b {
                 return Err(CliError::usage_at(
-                    b,
+                    outputs[j],
                     "two outputs name the same file; give each its own name".into(),
                 ));
             }
         }
     }
     Ok(())
+}
+
+/// The file a path names: canonical when it exists, else its canonical
+/// folder joined with its name (a file to be created does not canonicalize,
+/// but its folder does). Falls back to the path as given.
+fn resolve(path: &Path) -> PathBuf {
+    if let Ok(p) = fs::canonicalize(path) {
+        return p;
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match (fs::canonicalize(dir), path.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => path.to_path_buf(),
+    }
 }
 
 /// A folder of frames being written: files go into a temporary folder

@@ -109,12 +109,14 @@ fn morph_item(a: &Item, b: &Item, t: Timing, g: Group) -> Group {
 }
 
 /// How an item may share one `<path>` with its neighbours, if it may: as
-/// an opaque stroke (stroking sub-paths of one path paints exactly what
-/// stroking them as separate paths does, when nothing is translucent); or
-/// as an opaque non-zero fill whose every sub-path is convex and wound the
-/// same way, at both ends (dots): convex shapes of one winding fill, in one
-/// path, exactly their union. Other fills are left alone, since the
-/// windings of overlapping sub-paths of one path can cancel.
+/// an opaque stroke (stroking sub-paths of one path paints what stroking
+/// them as separate paths does when nothing is translucent, but for the
+/// anti-aliased edge where two strokes cross, now drawn once); or as an
+/// opaque non-zero fill whose every sub-path is convex, wound one way, and
+/// at the end only moved (dots): every in-between is then the same convex
+/// shape moved, and convex shapes of one winding fill, in one path, exactly
+/// their union. Other fills are left alone, since the windings of
+/// overlapping sub-paths of one path can cancel.
 fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
     if a.opacity < 1.0 || b.opacity < 1.0 || !same_structure(&a.paths, &b.paths) {
         return None;
@@ -125,12 +127,36 @@ fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
     let winding = match a.paint {
         Paint::Stroke { .. } => 0,
         Paint::Fill { even_odd: false } => {
-            let w = winding_of(&a.paths)?;
-            (winding_of(&b.paths)? == w).then_some(w)?
+            if !moved_only(&a.paths, &b.paths) {
+                return None;
+            }
+            winding_of(&a.paths)?
         }
         Paint::Fill { even_odd: true } => return None,
     };
     Some((a.paint, a.color, winding))
+}
+
+/// Whether each sub-path of `b` is that of `a` translated (to 0.01 px).
+/// Same structure is assumed.
+fn moved_only(a: &[SubPath], b: &[SubPath]) -> bool {
+    fn points(sp: &SubPath) -> Vec<[f32; 2]> {
+        let mut v = vec![sp.start];
+        for seg in &sp.segs {
+            match *seg {
+                Seg::Line(p) => v.push(p),
+                Seg::Cubic(p, q, r) => v.extend([p, q, r]),
+            }
+        }
+        v
+    }
+    a.iter().zip(b).all(|(x, y)| {
+        let (px, py) = (points(x), points(y));
+        let d = [py[0][0] - px[0][0], py[0][1] - px[0][1]];
+        px.iter()
+            .zip(&py)
+            .all(|(p, q)| (q[0] - p[0] - d[0]).abs() <= 0.01 && (q[1] - p[1] - d[1]).abs() <= 0.01)
+    })
 }
 
 /// `1` or `-1` when every sub-path is closed and its control polygon is
@@ -324,6 +350,11 @@ mod tests {
         let sizes: Vec<usize> = m.iter().map(|(x, _)| x.paths.len()).collect();
         assert_eq!(sizes, [3, 1, 2, 1, 1]);
         assert_eq!(m[0].0.length, None);
+        // A convex fill that changes shape on the way does not merge: its
+        // in-betweens need not stay convex.
+        let (x, y) = (square(0.0), square(5.0));
+        let grown = fill(&[[5.0, 0.0], [9.0, 0.0], [9.0, 2.0], [5.0, 2.0]]);
+        assert_eq!(merged(&[x.clone(), y.clone()], &[x, grown]).len(), 2);
         // Opposite windings do not share a path.
         let cw = fill(&[[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [2.0, 0.0]]);
         assert_eq!(

@@ -44,3 +44,16 @@ pub fn ok<S: AsRef<OsStr>>(args: &[S]) -> Output {
     );
     out
 }
+
+/// The number of frames of a GIF file, decoding each.
+pub fn gif_frames(path: &Path) -> usize {
+    let file = std::fs::File::open(path).unwrap();
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::Indexed);
+    let mut dec = opts.read_info(file).unwrap();
+    let mut frames = 0;
+    while dec.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    frames
+}
