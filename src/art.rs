@@ -7,9 +7,12 @@
 //! groups are an error, not a stack overflow) and the rendered size. Nothing
 //! outside the document is read: `<image>` elements are dropped, whether
 //! they link a file, a URL or embed data, and text is not drawn (no fonts
-//! are loaded). Filters are not applied either (their cost has no bound
-//! but the canvas: a blur of radius 1e5 on every shape). All three are
-//! reported as notes.
+//! are loaded). Filters and markers are not applied either (their cost is
+//! not bounded by the document's size: a blur of radius 1e5 on every
+//! shape; a marker of a thousand shapes on every vertex of a long path).
+//! All four are reported as notes. What the renderer expands (clip paths,
+//! masks and patterns converted per element using them, `<use>`) is
+//! estimated and held to the node limit before conversion.
 
 use image::RgbImage;
 
@@ -117,6 +120,18 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         )));
     }
     check_depth(&doc, limits.max_depth).map_err(|m| over(SvgLimit::Depth, m))?;
+    let expanded = expanded_nodes(&doc);
+    if expanded > limits.max_nodes as u64 {
+        return Err(over(
+            SvgLimit::Nodes,
+            format!(
+                "the SVG draws about {expanded} nodes once its references (clip paths, \
+                 masks, patterns, <use>) are expanded for every element using them; \
+                 the most accepted is {}",
+                limits.max_nodes
+            ),
+        ));
+    }
     let notes = notes(&doc);
 
     let opt = usvg::Options {
@@ -128,10 +143,17 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
         // One more than ours so that our own check, with its clearer
         // message, always comes first.
         max_depth: limits.max_depth.saturating_add(1),
-        // Filters are off: line art needs none, and a blur or morphology
-        // of huge radius, or turbulence of a thousand octaves, costs
-        // minutes per element. The injected sheet outranks the document.
-        style_sheet: Some("* { filter: none !important; }".to_string()),
+        // Filters and markers are off. Line art needs neither, and both
+        // cost what the document does not show: a blur or morphology of
+        // huge radius, or turbulence of a thousand octaves, takes minutes
+        // per element; a marker of a thousand shapes on every vertex of a
+        // 10000-vertex path is ten million shapes (from a 100 KB file: two
+        // minutes and 6 GB). The injected sheet outranks the document.
+        style_sheet: Some(
+            "* { filter: none !important; marker-start: none !important; \
+             marker-mid: none !important; marker-end: none !important; }"
+                .to_string(),
+        ),
         ..usvg::Options::default()
     };
     let tree =
@@ -214,6 +236,105 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
         Error::Svg(format!(
             "the SVG renderer failed {what} ({why}); the drawing has values too extreme to draw"
         ))
+    })
+}
+
+/// An upper estimate of the nodes the renderer handles once every
+/// reference is expanded where it is used: usvg converts a clip path, mask
+/// or pattern anew for each element that uses it (a 300 KB file of 2000
+/// rectangles, each masked by a mask of 2000 circles, becomes 4 million
+/// nodes: 26 s and 2 GB before anything is drawn). Counts the document's
+/// nodes, plus, for every `url(#id)` and `href="#id"` in an attribute or
+/// inline style, the expanded size of its target; a reference in a style
+/// sheet may apply to every element, so it counts once per element.
+/// Iterative over the document; memoised per id, with cycles counted once.
+/// Cost: O(nodes + references).
+fn expanded_nodes(doc: &usvg::roxmltree::Document) -> u64 {
+    use std::collections::HashMap;
+    let ids: HashMap<&str, usvg::roxmltree::Node> = doc
+        .descendants()
+        .filter_map(|n| n.attribute("id").map(|id| (id, n)))
+        .collect();
+    // The ids a node refers to in its own attributes.
+    fn refs<'a>(n: usvg::roxmltree::Node<'a, '_>) -> Vec<&'a str> {
+        let mut out = Vec::new();
+        for a in n.attributes() {
+            let v = a.value();
+            if a.name() == "href" {
+                if let Some(id) = v.strip_prefix('#') {
+                    out.push(id);
+                }
+            }
+            out.extend(url_ids(v));
+        }
+        out
+    }
+    // Expanded size of the subtree of `root`, resolving the references
+    // inside it first (post-order, with an explicit stack).
+    fn size_of<'a, 'i>(
+        root: &'a str,
+        ids: &HashMap<&'a str, usvg::roxmltree::Node<'a, 'i>>,
+        memo: &mut HashMap<&'a str, u64>,
+    ) -> u64 {
+        let mut stack = vec![(root, false)];
+        while let Some((id, ready)) = stack.pop() {
+            if memo.contains_key(id) && !ready {
+                continue;
+            }
+            let Some(node) = ids.get(id) else {
+                memo.insert(id, 0);
+                continue;
+            };
+            let inner: Vec<&'a str> = node.descendants().flat_map(refs).collect();
+            if !ready {
+                // A cycle meets its own id in progress: it counts as 1.
+                memo.insert(id, 1);
+                stack.push((id, true));
+                stack.extend(
+                    inner
+                        .into_iter()
+                        .filter(|r| !memo.contains_key(r))
+                        .map(|r| (r, false)),
+                );
+                continue;
+            }
+            let own = node.descendants().count() as u64;
+            let total = inner
+                .iter()
+                .map(|r| memo.get(r).copied().unwrap_or(0))
+                .fold(own, u64::saturating_add);
+            memo.insert(id, total);
+        }
+        memo.get(root).copied().unwrap_or(0)
+    }
+    let mut memo: HashMap<&str, u64> = HashMap::new();
+    let elements = doc.descendants().filter(|n| n.is_element()).count() as u64;
+    let mut total = doc.descendants().count() as u64;
+    for n in doc.descendants() {
+        for id in refs(n) {
+            total = total.saturating_add(size_of(id, &ids, &mut memo));
+        }
+        if n.is_element() && n.tag_name().name() == "style" {
+            let ids_in_sheet: Vec<&str> = n
+                .descendants()
+                .filter_map(|t| t.text())
+                .flat_map(url_ids)
+                .collect();
+            for id in ids_in_sheet {
+                total = total.saturating_add(size_of(id, &ids, &mut memo).saturating_mul(elements));
+            }
+        }
+    }
+    total
+}
+
+/// The ids of every `url(#id)` in a value (quotes and spaces allowed).
+fn url_ids(v: &str) -> impl Iterator<Item = &str> {
+    v.match_indices("url(").filter_map(move |(i, _)| {
+        let rest = v[i + 4..].trim_start().trim_start_matches(['\'', '"']);
+        let id = rest.strip_prefix('#')?;
+        let end = id.find(|c: char| c == ')' || c == '\'' || c == '"' || c.is_whitespace())?;
+        Some(&id[..end])
     })
 }
 
@@ -356,6 +477,13 @@ fn notes(doc: &usvg::roxmltree::Document) -> Vec<String> {
         notes.push(format!(
             "{filters} filter effect{} not applied: filters are not drawn",
             if filters == 1 { "" } else { "s" }
+        ));
+    }
+    let markers = count("marker");
+    if markers > 0 {
+        notes.push(format!(
+            "{markers} marker{} not drawn: markers are not drawn",
+            if markers == 1 { "" } else { "s" }
         ));
     }
     let texts = count("text");
@@ -549,10 +677,36 @@ mod tests {
             art.notes,
             ["1 filter effect not applied: filters are not drawn"]
         );
+        // A marker of 1000 dots on each of 2000 vertices: not drawn.
+        let dots = r#"<circle r="0.3"/>"#.repeat(1000);
+        let path: String = (0..2000)
+            .map(|i| format!("L{} {} ", i % 40, i / 40))
+            .collect();
+        let marked = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="60"><marker id="k">{dots}</marker><path d="M0 0 {path}" stroke="black" marker-mid="url(#k)"/></svg>"#
+        );
+        let t = std::time::Instant::now();
+        let art = render(&marked).unwrap();
+        assert!(t.elapsed().as_secs_f32() < 5.0);
+        assert_eq!(art.notes, ["1 marker not drawn: markers are not drawn"]);
         // Eleven levels of ten <use> each: 10^11 rectangles.
         let bomb = include_str!("../tests/data/use-bomb.svg");
         let e = render(bomb).unwrap_err().to_string();
-        assert!(e.contains("<use> references expand"), "{e}");
+        assert!(e.contains("once its references"), "{e}");
+        // A mask of 100 circles on each of 100 rectangles: 10 000 nodes to
+        // convert from a document of 300.
+        let circles = r#"<circle r="5" fill="white"/>"#.repeat(100);
+        let rects = r#"<rect width="9" height="9" mask="url(#m)"/>"#.repeat(100);
+        let masked = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40"><mask id="m">{circles}</mask>{rects}</svg>"#
+        );
+        let tight = SvgLimits {
+            max_nodes: 5000,
+            ..SvgLimits::DEFAULT
+        };
+        let e = render_svg(masked.as_bytes(), &tight, &DecodeLimits::DEFAULT).unwrap_err();
+        assert!(e.to_string().contains("once its references"), "{e}");
+        assert!(render(&masked).is_ok());
     }
 
     #[test]

@@ -1048,7 +1048,11 @@ fn svg_over_the_size_and_node_limits() {
         &dir,
         os(f),
         1,
-        &["<use> references expand to more than 1000000 elements or nest more than 256 deep"],
+        &[
+            "once its references",
+            "the most accepted is 1000000",
+            "--max-svg-nodes",
+        ],
     );
     let f = put(
         &dir,
