@@ -245,8 +245,10 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
 /// rectangles, each masked by a mask of 2000 circles, becomes 4 million
 /// nodes: 26 s and 2 GB before anything is drawn). Counts the document's
 /// nodes, plus, for every `url(#id)` and `href="#id"` in an attribute or
-/// inline style, the expanded size of its target; a reference in a style
-/// sheet may apply to every element, so it counts once per element.
+/// inline style, the expanded size of its target (nothing for gradients,
+/// which are shared, nor for filters and markers, which are off); a
+/// reference in a style sheet may apply to every element, so it counts
+/// once per element.
 /// Iterative over the document; memoised per id, with cycles counted once.
 /// Cost: O(nodes + references).
 fn expanded_nodes(doc: &usvg::roxmltree::Document) -> u64 {
@@ -281,7 +283,15 @@ fn expanded_nodes(doc: &usvg::roxmltree::Document) -> u64 {
             if memo.contains_key(id) && !ready {
                 continue;
             }
-            let Some(node) = ids.get(id) else {
+            // Gradients are shared, not converted per use; filters and
+            // markers are off.
+            let shared = |n: &usvg::roxmltree::Node| {
+                matches!(
+                    n.tag_name().name(),
+                    "linearGradient" | "radialGradient" | "filter" | "marker"
+                )
+            };
+            let Some(node) = ids.get(id).filter(|n| !shared(n)) else {
                 memo.insert(id, 0);
                 continue;
             };
@@ -707,6 +717,13 @@ mod tests {
         let e = render_svg(masked.as_bytes(), &tight, &DecodeLimits::DEFAULT).unwrap_err();
         assert!(e.to_string().contains("once its references"), "{e}");
         assert!(render(&masked).is_ok());
+        // A gradient in a style sheet, used by every element, is shared.
+        let stops = r#"<stop offset="0.5"/>"#.repeat(100);
+        let graded = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40"><style>rect {{ fill: url(#g) }}</style><linearGradient id="g">{stops}</linearGradient>{}</svg>"#,
+            r#"<rect width="9" height="9"/>"#.repeat(100)
+        );
+        assert!(render_svg(graded.as_bytes(), &tight, &DecodeLimits::DEFAULT).is_ok());
     }
 
     #[test]
