@@ -961,6 +961,30 @@ fn svg_that_is_malformed() {
 }
 
 #[test]
+fn flrec_with_line_art() {
+    let dir = scratch("svg-flrec");
+    let f = put(
+        &dir,
+        "art.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><path d="M8 32H56" stroke="black"/></svg>"#,
+    );
+    refused(
+        &dir,
+        &[
+            os("portrait"),
+            os(f),
+            os("-o"),
+            os("out.svg"),
+            os("--flrec"),
+            os("r.json"),
+        ],
+        2,
+        "r.json: ",
+        &["line art has no feature-line record; --flrec needs a photo"],
+    );
+}
+
+#[test]
 fn svg_nested_10000_deep() {
     let dir = scratch("svg-deep");
     let n = 10_000;
