@@ -115,24 +115,17 @@ fn line_art_restyles_and_animates() {
         let ink = ink_of(dir.join("b.png").as_path()).count_ink();
         assert!(ink > 1000, "{style}: {ink} ink pixels");
     }
-    run(&[
-        "animate",
-        &d("a.svg"),
-        &d("b.svg"),
-        "-k",
-        "4",
-        "-o",
-        &d("ab.gif"),
-    ]);
-    run(&[
-        "animate",
-        &d("a.svg"),
-        &d("b.svg"),
-        "-k",
-        "4",
-        "-o",
-        &d("ab.svg"),
-    ]);
+    for out in ["ab.gif", "ab.svg"] {
+        run(&[
+            "animate",
+            &d("a.svg"),
+            &d("b.svg"),
+            "-k",
+            "4",
+            "-o",
+            &d(out),
+        ]);
+    }
     let frames = gif_frames(&dir.join("ab.gif"));
     assert_eq!(frames, 5);
     let svg = std::fs::read_to_string(dir.join("ab.svg")).unwrap();
