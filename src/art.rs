@@ -182,6 +182,15 @@ pub fn render_svg(data: &[u8], limits: &SvgLimits, size: &DecodeLimits) -> Resul
 
     let s = tree.size();
     let (fw, fh) = (s.width().ceil(), s.height().ceil());
+    let cost = draw_cost(tree.root(), fw, fh);
+    let budget = DRAW_BUDGET * (fw as f64 * fh as f64).max(1e6);
+    if cost.is_nan() || cost > budget {
+        return Err(bad(format!(
+            "the SVG would take about {:.0} times its canvas in pixels painted to draw; \
+             the most drawn is {DRAW_BUDGET:.0} times",
+            cost / (fw as f64 * fh as f64).max(1.0)
+        )));
+    }
     // Checked as floats first: a declared size can be any number.
     let side = fw.max(fh);
     let (w, h) = (
@@ -237,6 +246,109 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
             "the SVG renderer failed {what} ({why}); the drawing has values too extreme to draw"
         ))
     })
+}
+
+/// How many canvases' worth of pixels a drawing may paint (at least a
+/// megapixel's worth). Ink on paper is a few canvases; 2000 translucent
+/// rectangles over a 4096² canvas, a 120 KB file, are 4000 (each needs a
+/// layer of its own) and took ten minutes.
+pub const DRAW_BUDGET: f64 = 64.0;
+
+/// An estimate of the pixels resvg paints for a tree drawn on a `w × h`
+/// canvas: each fill the lesser of its box and what its outline encloses
+/// plus its length, each stroke the lesser of its box and its length times
+/// its width, each group drawn into a layer of its own (for
+/// opacity, a clip path or a mask) its box again, plus what its clip path
+/// and mask draw; every box clipped to the canvas. Iterative over groups.
+/// Cost: O(nodes + path points).
+fn draw_cost(root: &usvg::Group, w: f32, h: f32) -> f64 {
+    let area = |l: f32, t: f32, r: f32, b: f32| -> f64 {
+        let cw = (r.min(w) - l.max(0.0)).max(0.0) as f64;
+        let ch = (b.min(h) - t.max(0.0)).max(0.0) as f64;
+        cw * ch
+    };
+    let mut cost = 0.0f64;
+    let mut stack = vec![root];
+    while let Some(group) = stack.pop() {
+        if group.should_isolate() {
+            if let Some(r) = group.abs_layer_bounding_box() {
+                cost += area(r.left(), r.top(), r.right(), r.bottom());
+            }
+        }
+        if let Some(c) = group.clip_path() {
+            stack.push(c.root());
+        }
+        if let Some(m) = group.mask() {
+            stack.push(m.root());
+        }
+        for node in group.children() {
+            match node {
+                usvg::Node::Group(g) => stack.push(g),
+                usvg::Node::Path(p) if p.is_visible() => {
+                    let bbox = p.abs_stroke_bounding_box().or(p.abs_bounding_box());
+                    let boxed =
+                        bbox.map_or(0.0, |r| area(r.left(), r.top(), r.right(), r.bottom()));
+                    let (sx, sy) = p.abs_transform().get_scale();
+                    let scale = sx.max(sy) as f64;
+                    let (len, inside) = outline_measure(p.data());
+                    if p.fill().is_some() {
+                        // Scanning a fill costs what it covers plus its
+                        // edges, never more than its box.
+                        cost += boxed.min(inside * scale * scale + len * scale);
+                    }
+                    if let Some(st) = p.stroke() {
+                        let width = st.width().get() as f64 * scale + 2.0;
+                        cost += boxed.min(len * scale * width);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    cost
+}
+
+/// The length of a path's control polygon (at least the curve's length)
+/// and the sum over its sub-paths of the absolute area that polygon
+/// encloses, in the path's own units.
+fn outline_measure(path: &tiny_skia::Path) -> (f64, f64) {
+    use tiny_skia::PathSegment as S;
+    let (mut len, mut inside) = (0.0f64, 0.0f64);
+    let (mut start, mut cur) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    let mut shoelace = 0.0f64;
+    let step = |to: (f64, f64), cur: &mut (f64, f64), len: &mut f64, sh: &mut f64| {
+        *len += (to.0 - cur.0).hypot(to.1 - cur.1);
+        *sh += cur.0 * to.1 - to.0 * cur.1;
+        *cur = to;
+    };
+    let pt = |p: tiny_skia::Point| (p.x as f64, p.y as f64);
+    for seg in path.segments() {
+        match seg {
+            S::MoveTo(p) => {
+                // Close the previous sub-path's area.
+                step(start, &mut cur, &mut 0.0, &mut shoelace);
+                inside += shoelace.abs() / 2.0;
+                shoelace = 0.0;
+                start = pt(p);
+                cur = start;
+            }
+            S::LineTo(p) => step(pt(p), &mut cur, &mut len, &mut shoelace),
+            S::QuadTo(a, p) => {
+                for q in [a, p] {
+                    step(pt(q), &mut cur, &mut len, &mut shoelace);
+                }
+            }
+            S::CubicTo(a, b, p) => {
+                for q in [a, b, p] {
+                    step(pt(q), &mut cur, &mut len, &mut shoelace);
+                }
+            }
+            S::Close => step(start, &mut cur, &mut len, &mut shoelace),
+        }
+    }
+    step(start, &mut cur, &mut 0.0, &mut shoelace);
+    inside += shoelace.abs() / 2.0;
+    (len, inside)
 }
 
 /// An upper estimate of the nodes the renderer handles once every
@@ -736,6 +848,28 @@ mod tests {
             <rect width="90" height="90" mask="url(#m)"/></g></svg>"#;
         let e = render(svg).unwrap_err().to_string();
         assert!(e.contains("the SVG renderer failed converting it"), "{e}");
+    }
+
+    #[test]
+    fn drawings_that_paint_far_more_than_their_canvas_are_refused() {
+        // 2000 translucent full-canvas rectangles: each is a layer.
+        let layers = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="1024" height="1024">{}</svg>"#,
+            r#"<rect width="1024" height="1024" fill="gray" opacity="0.5"/>"#.repeat(2000)
+        );
+        let t = std::time::Instant::now();
+        let e = render(&layers).unwrap_err().to_string();
+        assert!(e.contains("times its canvas"), "{e}");
+        assert!(t.elapsed().as_secs_f32() < 2.0);
+        // A thousand long diagonal hatch lines cost their length, not their
+        // boxes, and a few full fills are fine.
+        let hatch: String = (0..1000)
+            .map(|i| format!(r#"<path d="M{i} 0L{} 1024" stroke="black"/>"#, i + 1024))
+            .collect();
+        let fine = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="1024" height="1024"><rect width="1024" height="1024" fill="white"/>{hatch}</svg>"#
+        );
+        assert!(render(&fine).is_ok());
     }
 
     #[test]

@@ -1092,6 +1092,18 @@ fn svg_over_the_size_and_node_limits() {
             "16384 pixels a side",
         ],
     );
+    // 2000 translucent full-canvas layers: minutes to draw, refused.
+    let layers = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="1024" height="1024">{}</svg>"#,
+        r#"<rect width="1024" height="1024" fill="gray" opacity="0.5"/>"#.repeat(2000)
+    );
+    let f = put(&dir, "layers.svg", &layers);
+    portrait_refused(
+        &dir,
+        os(f),
+        1,
+        &["4000 times its canvas", "the most drawn is 64 times"],
+    );
     // A bug inside usvg (an overflow in its mask arithmetic), caught.
     let f = put(
         &dir,

@@ -34,13 +34,35 @@ fn chromium() -> PathBuf {
 /// than pipes: Chromium's helper processes can outlive it holding a pipe
 /// open, and reading to its end would wait for them.
 fn browse(dir: &Path, url: &str, extra: &[String]) -> (String, String) {
+    // Headless Chromium now and then never finishes a run (seen with a
+    // virtual-time budget on an animated page, on a loaded machine), so
+    // each run has a deadline and is retried a few times.
+    for _attempt in 0..3 {
+        if let Some(out) = browse_once(dir, url, extra, BROWSER_DEADLINE) {
+            return out;
+        }
+        eprintln!("chromium did not finish {url} within {BROWSER_DEADLINE:?}; retrying");
+    }
+    panic!("chromium did not finish {url} in three attempts of {BROWSER_DEADLINE:?}");
+}
+
+/// How long one headless Chromium run may take; a normal one takes 1–3 s.
+const BROWSER_DEADLINE: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// One Chromium run; `None` when it had to be killed at the deadline.
+fn browse_once(
+    dir: &Path,
+    url: &str,
+    extra: &[String],
+    deadline: std::time::Duration,
+) -> Option<(String, String)> {
     let n = rand_suffix();
     let profile = dir.join(format!("profile-{n}"));
     let (out_path, err_path) = (
         dir.join(format!("stdout-{n}.txt")),
         dir.join(format!("stderr-{n}.txt")),
     );
-    let status = Command::new(chromium())
+    let mut child = Command::new(chromium())
         .args([
             "--headless",
             "--no-sandbox",
@@ -60,12 +82,25 @@ fn browse(dir: &Path, url: &str, extra: &[String]) -> (String, String) {
         .stdin(std::process::Stdio::null())
         .stdout(std::fs::File::create(&out_path).unwrap())
         .stderr(std::fs::File::create(&err_path).unwrap())
-        .status()
+        .spawn()
         .expect("chromium runs");
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            let _ = std::fs::remove_dir_all(&profile);
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
     assert!(status.success(), "chromium failed on {url}: {status}");
     let _ = std::fs::remove_dir_all(&profile);
     let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_default();
-    (read(&out_path), read(&err_path))
+    Some((read(&out_path), read(&err_path)))
 }
 
 fn rand_suffix() -> u64 {
