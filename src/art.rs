@@ -579,43 +579,38 @@ fn tile_scale(
     Ok(s)
 }
 
-/// What will not be drawn: images (never loaded) and text (no fonts).
+/// What will not be drawn: images (never loaded), filters and markers
+/// (off) and text (no fonts), one sentence per kind present.
 fn notes(doc: &usvg::roxmltree::Document) -> Vec<String> {
-    let count = |name: &str| {
-        doc.descendants()
-            .filter(|n| n.is_element() && n.tag_name().name() == name)
-            .count()
-    };
-    let mut notes = Vec::new();
-    let images = count("image");
-    if images > 0 {
-        notes.push(format!(
-            "{images} <image> element{} not drawn: linked and embedded images are not read",
-            if images == 1 { "" } else { "s" }
-        ));
-    }
-    let filters = count("filter");
-    if filters > 0 {
-        notes.push(format!(
-            "{filters} filter effect{} not applied: filters are not drawn",
-            if filters == 1 { "" } else { "s" }
-        ));
-    }
-    let markers = count("marker");
-    if markers > 0 {
-        notes.push(format!(
-            "{markers} marker{} not drawn: markers are not drawn",
-            if markers == 1 { "" } else { "s" }
-        ));
-    }
-    let texts = count("text");
-    if texts > 0 {
-        notes.push(format!(
-            "{texts} <text> element{} not drawn: text is not rendered; convert it to paths",
-            if texts == 1 { "" } else { "s" }
-        ));
-    }
-    notes
+    // Element, what one is called, and why it is left out.
+    const LEFT_OUT: [(&str, &str, &str); 4] = [
+        (
+            "image",
+            "<image> element",
+            "not drawn: linked and embedded images are not read",
+        ),
+        (
+            "filter",
+            "filter effect",
+            "not applied: filters are not drawn",
+        ),
+        ("marker", "marker", "not drawn: markers are not drawn"),
+        (
+            "text",
+            "<text> element",
+            "not drawn: text is not rendered; convert it to paths",
+        ),
+    ];
+    LEFT_OUT
+        .iter()
+        .filter_map(|&(name, what, why)| {
+            let n = doc
+                .descendants()
+                .filter(|n| n.is_element() && n.tag_name().name() == name)
+                .count();
+            (n > 0).then(|| format!("{n} {what}{} {why}", if n == 1 { "" } else { "s" }))
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -346,22 +346,15 @@ pub fn run(a: AnimateArgs) -> Result<(), CliError> {
         check_distinct(&[&a.output, c])?;
     }
     let style = load_style(&a.style)?;
-    let pa = load_with(
-        &PhotoArgs {
-            photo: a.a.clone(),
+    let load = |photo: &Path| {
+        let args = PhotoArgs {
+            photo: photo.to_path_buf(),
             face: None,
             regions: None,
-        },
-        a.limits.input_limits(),
-    )?;
-    let pb = load_with(
-        &PhotoArgs {
-            photo: a.b.clone(),
-            face: None,
-            regions: None,
-        },
-        a.limits.input_limits(),
-    )?;
+        };
+        load_with(&args, a.limits.input_limits())
+    };
+    let (pa, pb) = (load(&a.a)?, load(&a.b)?);
     let pb = if a.no_align {
         if pb.rgb.dimensions() != pa.rgb.dimensions() {
             return Err(CliError::usage(format!(
