@@ -14,10 +14,6 @@ use std::time::{Duration, Instant};
 use image::GrayImage;
 use proptest::prelude::*;
 
-use linemorph::face::{layout_from_face, Rect};
-use linemorph::portrait::{analyze, portrait_drawing, style_lod, AnalysisOptions};
-use linemorph::render::svg::to_svg;
-use linemorph::render::View;
 use linemorph::style::{builtin, builtin_names, parse_style, BaseMode, Cap, Color, Join, Style};
 
 #[allow(dead_code)]
@@ -193,20 +189,7 @@ fn style_text() -> impl Strategy<Value = String> {
 
 /// The pipeline on `luma` with a centred face box, in `style`; the SVG.
 fn portrait_svg(luma: &GrayImage, style: &Style) -> String {
-    let (w, h) = luma.dimensions();
-    let face = Rect {
-        x: w / 4,
-        y: h / 4,
-        w: (w / 2).max(1),
-        h: (h / 2).max(1),
-    };
-    let layout = layout_from_face(face, w, h);
-    let analysis = analyze(luma, &layout, &AnalysisOptions::default());
-    let lod = style_lod(face.w as f32, style);
-    let (_, drawing) = portrait_drawing(&analysis, &lod, style);
-    let svg = to_svg(&drawing, View::whole(w, h));
-    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
-    svg
+    fuzz_bodies::portrait_svg(luma, style)
 }
 
 proptest! {

@@ -90,7 +90,14 @@ pub fn photo(data: &[u8]) {
     if w > MAX_PIPELINE_SIDE || h > MAX_PIPELINE_SIDE {
         return;
     }
-    let gray = luma(&rgb);
+    portrait_svg(&luma(&rgb), &Style::default());
+}
+
+/// The portrait pipeline on `gray` with a centred face box (half the photo),
+/// in `style`: layout, analysis, drawing, SVG. Panics unless the SVG starts
+/// with `<svg`. Shared with `tests/never_panics.rs`.
+pub fn portrait_svg(gray: &image::GrayImage, style: &Style) -> String {
+    let (w, h) = gray.dimensions();
     let face = Rect {
         x: w / 4,
         y: h / 4,
@@ -98,16 +105,16 @@ pub fn photo(data: &[u8]) {
         h: (h / 2).max(1),
     };
     let layout = layout_from_face(face, w, h);
-    let analysis = analyze(&gray, &layout, &AnalysisOptions::default());
-    let style = Style::default();
-    let lod = style_lod(face.w as f32, &style);
-    let (_rec, drawing) = portrait_drawing(&analysis, &lod, &style);
+    let analysis = analyze(gray, &layout, &AnalysisOptions::default());
+    let lod = style_lod(face.w as f32, style);
+    let (_rec, drawing) = portrait_drawing(&analysis, &lod, style);
     let svg = to_svg(&drawing, View::whole(w, h));
     assert!(
         svg.starts_with("<svg"),
         "SVG starts with {:?}",
         &svg[..svg.len().min(40)]
     );
+    svg
 }
 
 /// SVG line art: `art::render_svg` on arbitrary bytes under small limits
