@@ -3,7 +3,11 @@
 //! with no network and a fresh profile per run.
 //!
 //! These tests need Debian's `chromium` (`apt-get install chromium`; `.ci/run`
-//! installs it). Without it they fail and say so; they never pass silently.
+//! installs it). Without it they are reported as ignored, with the reason,
+//! never as passed; with `LINEMORPH_REQUIRE_BROWSER=1` (set by `.ci/run`) a
+//! missing Chromium fails them instead. The file has its own harness
+//! (libtest-mimic) because only a runtime check can tell whether the
+//! browser is there.
 
 mod common;
 
@@ -11,22 +15,63 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{ok as linemorph, sample, scratch};
+use libtest_mimic::{Arguments, Failed, Trial};
+
+const TESTS: [(&str, fn()); 3] = [
+    (
+        "viewer_shows_more_lines_when_zoomed",
+        viewer_shows_more_lines_when_zoomed,
+    ),
+    (
+        "animated_svg_in_the_browser_matches_the_end_frames",
+        animated_svg_in_the_browser_matches_the_end_frames,
+    ),
+    ("player_page_runs_and_seeks", player_page_runs_and_seeks),
+];
+
+fn main() -> std::process::ExitCode {
+    let args = Arguments::from_args();
+    let required = std::env::var_os("LINEMORPH_REQUIRE_BROWSER").is_some_and(|v| v == "1");
+    let found = find_chromium();
+    if found.is_none() && !required {
+        eprintln!(
+            "browser tests ignored: Chromium not found (install Debian's package with \
+             `apt-get install chromium`, or set CHROMIUM to its path)"
+        );
+    }
+    let trials = TESTS
+        .iter()
+        .map(|&(name, test)| {
+            let missing = found.is_none();
+            Trial::test(name, move || {
+                if missing {
+                    return Err(Failed::from(
+                        "Chromium is required (LINEMORPH_REQUIRE_BROWSER=1) but not found",
+                    ));
+                }
+                test();
+                Ok(())
+            })
+            .with_ignored_flag(missing && !required)
+        })
+        .collect();
+    libtest_mimic::run(&args, trials).exit_code()
+}
+
+/// Chromium's path: `$CHROMIUM`, else `chromium` or `chromium-browser` on
+/// the `PATH`.
+fn find_chromium() -> Option<PathBuf> {
+    if let Some(c) = std::env::var_os("CHROMIUM").filter(|c| !c.is_empty()) {
+        return Some(PathBuf::from(c)).filter(|c| c.exists());
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| ["chromium", "chromium-browser"].map(|n| dir.join(n)))
+        .find(|c| c.is_file())
+}
 
 fn chromium() -> PathBuf {
-    let candidates = [
-        std::env::var("CHROMIUM").unwrap_or_default(),
-        "/usr/bin/chromium".into(),
-        "/usr/bin/chromium-browser".into(),
-    ];
-    for c in candidates.iter().filter(|c| !c.is_empty()) {
-        if Path::new(c).exists() {
-            return PathBuf::from(c);
-        }
-    }
-    panic!(
-        "the browser tests need Chromium: install Debian's package with `apt-get install chromium` \
-         (or set CHROMIUM to its path); `.ci/run` installs it"
-    );
+    find_chromium().expect("checked before the tests run")
 }
 
 /// Runs headless Chromium on a URL with extra flags; returns stdout and
@@ -130,7 +175,6 @@ fn attr<'a>(text: &'a str, name: &str) -> Option<&'a str> {
     Some(&text[i..i + text[i..].find('"')?])
 }
 
-#[test]
 fn viewer_shows_more_lines_when_zoomed() {
     let dir = scratch("viewer");
     let html = dir.join("portrait.html");
@@ -256,7 +300,6 @@ fn agreement(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
     close as f64 / (a.width() * a.height()) as f64
 }
 
-#[test]
 fn animated_svg_in_the_browser_matches_the_end_frames() {
     let dir = scratch("anim");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
@@ -326,7 +369,6 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
     }
 }
 
-#[test]
 fn player_page_runs_and_seeks() {
     let dir = scratch("player");
     let html = dir.join("player.html");
