@@ -1,26 +1,34 @@
 //! The portrait generator: from a photo's luma and its face layout to the
-//! two-tone illustration and the feature-line record.
+//! two-tone illustration, the line layer (coherent lines over the whole
+//! photo), the freckles and the feature-line record.
 //!
 //! For each of the five windows: crop, enlarge, detect edges, drop the edges
-//! that repeat the two-tone illustration's own contours, thin to a skeleton,
+//! that repeat the two-tone illustration's contours, thin to a skeleton,
 //! track the skeleton into lines and dots, and map them back to the photo.
+//! When the line layer is drawn too, the parts of detail lines that trace
+//! one of its lines are left out of the drawing (not of the record), so a
+//! crease is drawn once.
 
 use image::GrayImage;
 
-use crate::face::{Layout, Window};
+use crate::face::{Layout, Rect, Window, WindowName};
+use crate::lines::coherent::{line_layer, LineLayer, LineParams};
 use crate::lines::fit::FitParams;
 use crate::lines::track::{chain_length, track};
 use crate::lines::{Dot, FeatureLine, FlRec, LevelOfDetail};
+use crate::raster::blobs::{dark_blobs, BlobParams};
 use crate::raster::boundary::near_boundary;
+use crate::raster::dt::feature_transform;
 use crate::raster::edges::{detect, EdgeOperator, EdgeParams};
+use crate::raster::flow::FdogParams;
 use crate::raster::otsu::{histogram, otsu_threshold, two_tone};
 use crate::raster::resize::enlarge;
 use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::styling::style_scene;
-use crate::scene::{art_scene, build_scene, Scene};
-use crate::style::{BaseMode, Style};
+use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
+use crate::style::{BaseMode, Dots, Style};
 
 /// Where the Otsu histogram comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,6 +60,10 @@ pub struct AnalysisOptions {
     pub contour_margin: f32,
     /// Where the two-tone threshold comes from.
     pub threshold: ThresholdSource,
+    /// The line layer's settings, or `None` for no line layer.
+    pub lines: Option<LineParams>,
+    /// Whether freckles are sought (see [`freckles`]).
+    pub freckles: bool,
 }
 
 impl Default for AnalysisOptions {
@@ -62,7 +74,19 @@ impl Default for AnalysisOptions {
             enlarge: 2.0,
             contour_margin: 2.0,
             threshold: ThresholdSource::Face,
+            lines: Some(LineParams::default()),
+            freckles: true,
         }
+    }
+}
+
+impl AnalysisOptions {
+    /// These options with the parts `style` draws: the line layer with the
+    /// style's settings (or none), and freckles when its dots are freckles.
+    pub fn for_style(mut self, style: &Style) -> Self {
+        self.lines = style.lines.draw.then(|| line_params(style));
+        self.freckles = style.detail.dots == Dots::Freckles;
+        self
     }
 }
 
@@ -75,6 +99,11 @@ pub struct Analysis {
     pub two_tone: Bitmap,
     /// Every tracked line and dot, before any level-of-detail filtering.
     pub flrec: FlRec,
+    /// The line layer, when asked for.
+    pub lines: Option<LineLayer>,
+    /// The freckles found on the face, when asked for (each assigned to the
+    /// window it lies in, or the nearest).
+    pub freckles: Vec<Dot>,
 }
 
 /// The threshold for `luma` by the chosen source.
@@ -91,11 +120,17 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
     }
 }
 
-/// Runs the whole analysis. Cost: O(photo pixels) for the two-tone image and
-/// its distance transform, plus O(enlarged window pixels) per window.
+/// Runs the whole analysis. Cost: O(photo pixels) for the two-tone image,
+/// the line layer and their distance transforms, plus O(enlarged window
+/// pixels) per window.
 pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
     let threshold = threshold_for(luma, layout, opts.threshold);
     let tt = two_tone(luma, threshold);
+    let lines = opts
+        .lines
+        .as_ref()
+        .map(|p| line_layer(luma, layout.face, p));
+
     let mut flrec = FlRec {
         width: luma.width(),
         height: luma.height(),
@@ -132,14 +167,188 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
                 window: win.name,
                 x,
                 y,
+                r: 0.0,
             });
         }
     }
+    let freckles = if opts.freckles {
+        freckles(luma, layout, lines.as_ref())
+    } else {
+        Vec::new()
+    };
     Analysis {
         threshold,
         two_tone: tt,
         flrec,
+        lines,
+        freckles,
     }
+}
+
+/// Where the line layer already draws: its ink grown by a margin, at the
+/// layer's working scale, to leave out the parts of detail strokes that
+/// would draw the same crease twice.
+struct LineMask {
+    near: Bitmap,
+    unit: f32,
+}
+
+impl LineMask {
+    fn new(layer: &LineLayer, margin: f32) -> Self {
+        let m = margin.max(0.0) / layer.unit;
+        let near = match feature_transform(&layer.ink) {
+            Ok(ft) => Bitmap::from_fn(layer.ink.width(), layer.ink.height(), |x, y| {
+                ft.distance(x, y) <= m
+            }),
+            Err(_) => Bitmap::new(layer.ink.width(), layer.ink.height()),
+        };
+        LineMask {
+            near,
+            unit: layer.unit,
+        }
+    }
+
+    /// Whether the photo point `p` lies near a line.
+    fn covers(&self, p: [f32; 2]) -> bool {
+        let (w, h) = (self.near.width(), self.near.height());
+        if w == 0 || h == 0 || !(p[0] >= 0.0 && p[1] >= 0.0) {
+            return false;
+        }
+        let (x, y) = ((p[0] / self.unit) as usize, (p[1] / self.unit) as usize);
+        x < w && y < h && self.near.get(x, y)
+    }
+}
+
+/// A detail line of the record without the parts that lie on the line
+/// layer: the runs of its points away from every line, each of at least
+/// `min_points` points and `min_length` photo pixels (a closed line cut
+/// open at its covered parts).
+fn uncovered_runs(
+    line: &FeatureLine,
+    mask: &LineMask,
+    min_points: usize,
+    min_length: f32,
+) -> Vec<FeatureLine> {
+    let free: Vec<bool> = line.points.iter().map(|&p| !mask.covers(p)).collect();
+    if free.iter().all(|&f| f) {
+        return vec![line.clone()];
+    }
+    let n = line.points.len();
+    // Start a closed line's walk at a covered point, so no run wraps.
+    let start = if line.closed {
+        free.iter().position(|&f| !f).unwrap_or(0)
+    } else {
+        0
+    };
+    let mut runs = Vec::new();
+    let mut run: Vec<[f32; 2]> = Vec::new();
+    for k in 0..n {
+        let i = (start + k) % n;
+        if free[i] {
+            run.push(line.points[i]);
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    runs.into_iter()
+        .filter(|r| r.len() >= min_points.max(2))
+        .map(|points| FeatureLine {
+            window: line.window,
+            length: points
+                .windows(2)
+                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                .sum(),
+            closed: false,
+            points,
+        })
+        .filter(|l| l.length >= min_length)
+        .collect()
+}
+
+/// How far from every line a freckle lies, as a fraction of the face
+/// width: nearer, a dark blob is part of the feature the line draws (a lash,
+/// the corner of an eye or a lip, a strand at the hairline).
+pub const FRECKLE_CLEARANCE: f32 = 0.02;
+
+/// Freckles and moles on the face: small dark blobs inside the face box
+/// (grown by 10 %), each of freckle size (0.4–1.3 % of the face width in
+/// radius), clearly darker than the skin around it and standing out from
+/// the texture around it (see [`crate::raster::blobs`]: in hair or stubble
+/// the ring around a blob is as busy as the blob), and not on a line the
+/// line layer draws (within [`FRECKLE_CLEARANCE`]: an eye, a nostril, a
+/// brow). Each is assigned to the
+/// window that contains it, or the nearest. Cost: O(face box pixels).
+pub fn freckles(luma: &GrayImage, layout: &Layout, lines: Option<&LineLayer>) -> Vec<Dot> {
+    let fw = layout.face.w as f32;
+    let r = layout.face.expanded(0.1, luma.width(), luma.height());
+    if r.w < 8 || r.h < 8 {
+        return Vec::new();
+    }
+    let img = crop(
+        luma,
+        &Window {
+            name: WindowName::FH,
+            rect: r,
+        },
+    );
+    let params = BlobParams {
+        radius: ((0.004 * fw).max(0.8), (0.013 * fw).max(2.0)),
+        noise_radius: 0.05 * fw,
+        ..BlobParams::default()
+    };
+    let near_line = |x: f32, y: f32, rad: f32| {
+        lines.is_some_and(|l| {
+            let (cx, cy) = (x / l.unit, y / l.unit);
+            let reach = (rad + FRECKLE_CLEARANCE * fw + 1.0) / l.unit;
+            let (w, h) = (l.ink.width() as f32, l.ink.height() as f32);
+            let (x0, x1) = (
+                (cx - reach).max(0.0) as usize,
+                (cx + reach).min(w - 1.0) as usize,
+            );
+            let (y0, y1) = (
+                (cy - reach).max(0.0) as usize,
+                (cy + reach).min(h - 1.0) as usize,
+            );
+            (y0..=y1).any(|yy| (x0..=x1).any(|xx| l.ink.get(xx, yy)))
+        })
+    };
+    dark_blobs(&img, &params)
+        .into_iter()
+        .filter_map(|b| {
+            let (x, y) = (r.x as f32 + b.x, r.y as f32 + b.y);
+            // The skin around it: the darkest pixel plus the contrast is the
+            // ring's median.
+            if near_line(x, y, b.r) {
+                return None;
+            }
+            Some(Dot {
+                window: nearest_window(layout, x, y),
+                x: x - 0.5,
+                y: y - 0.5,
+                r: b.r,
+            })
+        })
+        .collect()
+}
+
+/// The window containing `(x, y)`, or the one whose centre is nearest.
+fn nearest_window(layout: &Layout, x: f32, y: f32) -> WindowName {
+    let inside = |r: &Rect| r.contains(x, y);
+    if let Some(w) = layout.windows.iter().find(|w| inside(&w.rect)) {
+        return w.name;
+    }
+    let d = |r: &Rect| {
+        let (cx, cy) = (r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0);
+        (cx - x).hypot(cy - y)
+    };
+    layout
+        .windows
+        .iter()
+        .min_by(|a, b| d(&a.rect).total_cmp(&d(&b.rect)))
+        .map_or(WindowName::FH, |w| w.name)
 }
 
 /// The window's crop of the luma, as floats in `0..=1`.
@@ -212,8 +421,20 @@ pub fn style_lod(face_width: f32, style: &Style) -> LevelOfDetail {
             *dst = v;
         }
     }
-    lod.keep_dots = style.detail.dots;
+    lod.keep_dots = style.detail.dots != Dots::None;
     lod
+}
+
+/// The record of an analysis as a style draws it: filtered by `lod`, with
+/// the freckles as its dots when the style's dots are freckles (the
+/// tracked dots otherwise: every isolated skeleton pixel, as the paper
+/// has them).
+pub fn styled_record(analysis: &Analysis, lod: &LevelOfDetail, style: &Style) -> FlRec {
+    let mut rec = lod.apply(&analysis.flrec);
+    if style.detail.dots == Dots::Freckles && lod.keep_dots {
+        rec.dots = analysis.freckles.clone();
+    }
+    rec
 }
 
 /// The styled vector portrait of an analysis: the record filtered by `lod`,
@@ -225,22 +446,61 @@ pub fn portrait_drawing(
     lod: &LevelOfDetail,
     style: &Style,
 ) -> (FlRec, Drawing) {
-    let rec = lod.apply(&analysis.flrec);
-    let scene = portrait_scene(analysis, &rec, style);
+    let rec = styled_record(analysis, lod, style);
+    let scene = portrait_scene(analysis, &rec, lod, style);
     let drawing = style_scene(&scene, style);
     (rec, drawing)
 }
 
+/// How near (photo pixels) to a line of the line layer a detail line's
+/// point is taken for the same crease.
+pub const DEDUPE_MARGIN: f32 = 2.0;
+
 /// The unstyled scene of an analysis whose record `rec` is already filtered
-/// by level of detail, fitted and traced as `style` asks.
-pub fn portrait_scene(analysis: &Analysis, rec: &FlRec, style: &Style) -> Scene {
-    build_scene(
+/// by `lod`, fitted and traced as `style` asks; with a line layer, the
+/// detail lines lose the parts within [`DEDUPE_MARGIN`] of its lines, and
+/// what is left of a line must still be as long as `lod` asks.
+pub fn portrait_scene(
+    analysis: &Analysis,
+    rec: &FlRec,
+    lod: &LevelOfDetail,
+    style: &Style,
+) -> Scene {
+    let layer = analysis.lines.as_ref().filter(|_| style.lines.draw);
+    // With a line layer, the detail lines lose the parts it draws already.
+    let deduped;
+    let rec = match layer {
+        Some(layer) => {
+            let mask = LineMask::new(layer, DEDUPE_MARGIN);
+            let min_points = (3.0 * rec.scale).ceil() as usize;
+            deduped = FlRec {
+                lines: rec
+                    .lines
+                    .iter()
+                    .flat_map(|l| uncovered_runs(l, &mask, min_points, lod.threshold(l.window)))
+                    .collect(),
+                ..rec.clone()
+            };
+            &deduped
+        }
+        None => rec,
+    };
+    let mut scene = build_scene(
         &analysis.two_tone,
         rec,
         style.base.min_area as usize,
         &fit_params(style),
         style.base.mode == BaseMode::Outline,
-    )
+    );
+    if let Some(layer) = layer {
+        add_line_layer(
+            &mut scene,
+            layer,
+            style.lines.min_length,
+            &fit_params(style),
+        );
+    }
+    scene
 }
 
 /// Rendered line art's ink: pixels at least a quarter covered
@@ -259,6 +519,23 @@ pub fn line_art_scene(luma: &GrayImage, style: &Style) -> Scene {
         &fit_params(style),
         style.base.mode == BaseMode::Outline,
     )
+}
+
+/// The line-layer settings a style asks for (a `width_max` below
+/// `width_min` counts as `width_min`, a `tau_low` below `tau` as `tau`).
+pub fn line_params(style: &Style) -> LineParams {
+    let l = &style.lines;
+    LineParams {
+        fdog: FdogParams {
+            sigma_c: l.sigma_c,
+            sigma_m: l.sigma_m,
+            rho: l.rho,
+            tau: l.tau,
+        },
+        tau_low: l.tau_low.max(l.tau),
+        passes: l.passes as usize,
+        ..LineParams::default()
+    }
 }
 
 /// The fit a style asks for.

@@ -4,6 +4,7 @@
 
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
+use crate::lines::coherent::{band_strength, split_ink, LineLayer};
 use crate::lines::fit::{fit, Fit, FitParams};
 use crate::lines::outline::trace_outlines;
 use crate::lines::track::{chain_length, track};
@@ -27,6 +28,17 @@ pub struct Stroke {
     pub samples: Vec<Point>,
     /// The fit: cubic segments and the structure that produced them.
     pub fit: Fit,
+    /// For a line of the line layer, its strength (`0..=1`) at each sample,
+    /// which sets its width; `None` for a detail stroke or a line of line
+    /// art, drawn at the style's constant detail width.
+    pub strength: Option<Vec<f32>>,
+    /// Whether its first and last sample are free ends, where a tapered
+    /// style narrows it; an end that meets other lines at a junction keeps
+    /// its width, so the lines join without a gap.
+    pub free_ends: [bool; 2],
+    /// A factor on a line-layer stroke's width, `0..=1`: 1 in a portrait;
+    /// in a morph, a line fades to 0 as it arrives in the other portrait.
+    pub weight: f32,
 }
 
 /// A dot (freckle), photo pixels.
@@ -36,6 +48,9 @@ pub struct SceneDot {
     pub window: Option<WindowName>,
     /// Centre, photo pixels.
     pub at: Point,
+    /// The mark's radius, photo pixels; 0 for one drawn at the style's dot
+    /// radius.
+    pub r: f32,
 }
 
 /// One boundary of the two-tone illustration, fitted: closed as traced, or
@@ -61,10 +76,14 @@ pub struct Scene {
     pub height: u32,
     /// The two-tone regions' boundaries (fill them even-odd).
     pub regions: Vec<Region>,
-    /// The detail strokes.
+    /// The strokes: detail strokes, the line layer's lines, line art's
+    /// lines.
     pub strokes: Vec<Stroke>,
     /// The dots.
     pub dots: Vec<SceneDot>,
+    /// The line layer's solid areas (brows, lash lines, dark hair), filled
+    /// even-odd in the line colour.
+    pub solids: Vec<Region>,
 }
 
 /// Fits every line of `rec` (already filtered by level of detail) into a
@@ -93,6 +112,9 @@ pub fn build_scene(
                 closed: l.closed,
                 samples,
                 fit: f,
+                strength: None,
+                free_ends: [true; 2],
+                weight: 1.0,
             }
         })
         .collect();
@@ -101,7 +123,13 @@ pub fn build_scene(
         .iter()
         .map(|d| SceneDot {
             window: Some(d.window),
-            at: [d.x + c, d.y + c],
+            // A freckle's centre is already a pixel centre.
+            at: if d.r > 0.0 {
+                [d.x + 0.5, d.y + 0.5]
+            } else {
+                [d.x + c, d.y + c]
+            },
+            r: d.r,
         })
         .collect();
     let regions = fitted_regions(two_tone, min_area, params, open_at_border);
@@ -111,7 +139,41 @@ pub fn build_scene(
         regions,
         strokes,
         dots,
+        solids: Vec::new(),
     }
+}
+
+/// Adds a line layer to a scene: every line at least `min_length` photo
+/// pixels long as a stroke with its strengths (before the detail strokes,
+/// so details draw on top), and the solid areas. Cost: the fits, linear in
+/// the samples.
+pub fn add_line_layer(scene: &mut Scene, layer: &LineLayer, min_length: f32, params: &FitParams) {
+    let lines = layer
+        .lines
+        .iter()
+        .filter(|l| l.length >= min_length && l.points.len() >= 2)
+        .map(|l| Stroke {
+            window: None,
+            length: l.length,
+            closed: l.closed,
+            fit: fit(&l.points, l.closed, params),
+            samples: l.points.clone(),
+            strength: Some(l.strength.clone()),
+            free_ends: l.free_ends,
+            weight: 1.0,
+        });
+    let details = std::mem::take(&mut scene.strokes);
+    scene.strokes = lines.chain(details).collect();
+    scene.solids = layer
+        .solids
+        .iter()
+        .map(|c| Region {
+            hole: c.hole,
+            closed: true,
+            fit: fit(&c.points, true, params),
+            samples: c.points.clone(),
+        })
+        .collect();
 }
 
 /// The two-tone regions of at least `min_area` pixels, traced and fitted;
@@ -167,32 +229,37 @@ pub const ART_LINE_RADIUS: f32 = 2.5;
 /// The scene of line art (ink on paper, as rendered from an SVG drawing):
 /// filled areas (ink deeper than [`ART_LINE_RADIUS`], and the ink within
 /// one pixel more than that radius of it: an opening that keeps a fill's
-/// anti-aliased rim) become regions, and the rest, the lines,
-/// are thinned, tracked and fitted into strokes that belong to no window.
+/// anti-aliased rim) become regions, and the rest, the lines, are thinned,
+/// tracked and fitted into strokes that belong to no window, with the
+/// width of their ink as their strength (so a style that draws a line
+/// layer redraws them as wide as they were).
 /// Slivers the opening leaves at a fill's corners (chains shorter than two
-/// radii and dots, within two pixels of a fill's core's reach) are dropped. Cost: two exact distance
+/// radii and dots, touching a fill) are dropped. Cost: four exact distance
 /// transforms, thinning and tracing, O(pixels), plus the fits.
 pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_border: bool) -> Scene {
     let (w, h) = (ink.width(), ink.height());
-    let r2 = ART_LINE_RADIUS * ART_LINE_RADIUS;
+    let (solid, lines) = split_ink(ink, ART_LINE_RADIUS);
+    // Distances to the solid areas, to drop the slivers beside them.
+    let to_solid = feature_transform(&solid).ok();
+    let solid_dist2 = |x: usize, y: usize| to_solid.as_ref().map_or(u32::MAX, |ft| ft.dist2(x, y));
+    let skeleton = thin(&lines);
+    let tracks = track(&skeleton);
+    // How deep in ink each skeleton pixel lies: the line's own width, which
+    // the line layer's styling reproduces.
     let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
-    let core = match feature_transform(&paper) {
-        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 > r2),
-        Err(_) => ink.clone(), // no paper at all: everything is fill
+    let depth = feature_transform(&paper).ok();
+    let strength_at = |(x, y): (u32, u32)| {
+        depth
+            .as_ref()
+            .map_or(0.0, |ft| band_strength(ft.distance(x as usize, y as usize)))
     };
-    // Distances to the core: a pixel is part of a fill within one pixel more
-    // than the radius, so a fill's anti-aliased rim stays with it.
-    let to_core = feature_transform(&core).ok();
-    let core_dist2 = |x: usize, y: usize| to_core.as_ref().map_or(u32::MAX, |ft| ft.dist2(x, y));
-    let grow2 = (ART_LINE_RADIUS + 1.0) * (ART_LINE_RADIUS + 1.0);
-    let solid = Bitmap::from_fn(w, h, |x, y| {
-        ink.get(x, y) && (core_dist2(x, y) as f32) <= grow2
-    });
-    let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
-    let tracks = track(&thin(&lines));
+    let free = |p: Option<&(u32, u32)>| {
+        p.is_some_and(|&(x, y)| skeleton.ink_neighbours8(x as usize, y as usize) <= 1)
+    };
     let centre = |(x, y): (u32, u32)| [x as f32 + 0.5, y as f32 + 0.5];
-    let near2 = (ART_LINE_RADIUS + 2.0) * (ART_LINE_RADIUS + 2.0);
-    let beside_fill = |(x, y): (u32, u32)| core_dist2(x as usize, y as usize) as f32 <= near2;
+    // Touching a solid area (8-adjacent to it).
+    let near2 = 2.0f32;
+    let beside_fill = |(x, y): (u32, u32)| solid_dist2(x as usize, y as usize) as f32 <= near2;
     let min_len = 2.0 * ART_LINE_RADIUS as f64;
     let strokes = tracks
         .lines
@@ -210,6 +277,13 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
                 closed: chain.closed,
                 samples,
                 fit,
+                strength: Some(chain.points.iter().map(|&p| strength_at(p)).collect()),
+                free_ends: if chain.closed {
+                    [false; 2]
+                } else {
+                    [free(chain.points.first()), free(chain.points.last())]
+                },
+                weight: 1.0,
             })
         })
         .collect();
@@ -220,14 +294,18 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
         .map(|p| SceneDot {
             window: None,
             at: centre(p),
+            r: 0.0,
         })
         .collect();
+    // The fills are the drawing's solid areas: drawn filled by a style with
+    // a line layer, and as its base regions by one without.
     Scene {
         width: w as u32,
         height: h as u32,
-        regions: fitted_regions(&solid, min_area, params, open_at_border),
+        regions: Vec::new(),
         strokes,
         dots,
+        solids: fitted_regions(&solid, min_area, params, open_at_border),
     }
 }
 
@@ -290,8 +368,9 @@ mod tests {
         assert!(st.window.is_none() && !st.closed);
         assert!((55.0..=61.0).contains(&st.length), "length {}", st.length);
         assert!(st.samples.iter().all(|p| (p[1] - 10.5).abs() <= 1.0));
-        assert_eq!(s.regions.len(), 1);
-        let xs = s.regions[0].samples.iter().map(|p| p[0]);
+        assert!(s.regions.is_empty());
+        assert_eq!(s.solids.len(), 1);
+        let xs = s.solids[0].samples.iter().map(|p| p[0]);
         let (lo, hi) = xs.fold((f32::MAX, f32::MIN), |(a, b), x| (a.min(x), b.max(x)));
         assert!(lo >= 69.0 && hi <= 91.0, "{lo}..{hi}");
         assert_eq!(s.dots.len(), 1);
@@ -305,15 +384,15 @@ mod tests {
             (11.0..13.0).contains(&d)
         });
         let s = art_scene(&ring, 4, &params(), false);
-        assert!(s.regions.is_empty());
+        assert!(s.solids.is_empty());
         assert_eq!(s.strokes.len(), 1);
         assert!(s.strokes[0].closed);
         let all = Bitmap::from_fn(40, 40, |_, _| true);
         let s = art_scene(&all, 4, &params(), false);
         assert!(s.strokes.is_empty() && s.dots.is_empty());
-        assert_eq!(s.regions.len(), 1);
+        assert_eq!(s.solids.len(), 1);
         let none = Bitmap::new(40, 40);
         let s = art_scene(&none, 4, &params(), false);
-        assert!(s.strokes.is_empty() && s.regions.is_empty() && s.dots.is_empty());
+        assert!(s.strokes.is_empty() && s.solids.is_empty() && s.dots.is_empty());
     }
 }

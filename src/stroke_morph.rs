@@ -22,17 +22,29 @@ use crate::raster::Bitmap;
 use crate::scene::{Region, Scene, SceneDot, Stroke};
 
 /// The two ends of a stroke-mode morph: scenes with the same strokes,
-/// regions and dots in the same order and with the same curve structure,
-/// `start` looking like A and `end` like B.
+/// regions, dots and solids in the same order and with the same curve
+/// structure, `start` looking like A and `end` like B.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenePair {
     /// The first frame: A's curves, and B's curves collapsed onto A's ink.
     pub start: Scene,
     /// The last frame: A's curves moved onto B's ink, and B's curves.
     pub end: Scene,
-    /// How many items of each list come from A (the rest come from B):
-    /// strokes, regions, dots.
-    pub from_a: (usize, usize, usize),
+    /// How many items of each list come from A (the rest come from B).
+    pub from_a: Counts,
+}
+
+/// How many items of each list of a scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Strokes.
+    pub strokes: usize,
+    /// Two-tone regions.
+    pub regions: usize,
+    /// Dots.
+    pub dots: usize,
+    /// The line layer's solid areas (which never move: they cross-fade).
+    pub solids: usize,
 }
 
 /// What the two-tone region boundaries do during the morph.
@@ -66,7 +78,7 @@ pub fn ink_raster(scene: &Scene) -> Bitmap {
     for s in &scene.strokes {
         s.samples.iter().for_each(|&p| mark(p));
     }
-    for r in &scene.regions {
+    for r in scene.regions.iter().chain(&scene.solids) {
         r.samples.iter().for_each(|&p| mark(p));
     }
     for d in &scene.dots {
@@ -136,6 +148,34 @@ struct Ends {
     fixed_samples: Vec<Point>,
     moved_samples: Vec<Point>,
     closed: bool,
+    /// The indices of the chain's samples this piece takes, or `None` for
+    /// the whole chain.
+    index: Option<Vec<usize>>,
+}
+
+impl Ends {
+    /// Which ends of this piece are free, given the chain's: an end cut by
+    /// a split is not (it stays round, so the pieces of a stroke still
+    /// join where they part), the chain's own ends keep theirs. Every end of
+    /// a piece of a loop is a cut.
+    fn free_ends(&self, chain: [bool; 2], n: usize, loop_: bool) -> [bool; 2] {
+        match &self.index {
+            None => chain,
+            Some(_) if loop_ => [false; 2],
+            Some(ix) => [
+                ix.first().is_some_and(|&i| i == 0 && chain[0]),
+                ix.last().is_some_and(|&i| i + 1 == n && chain[1]),
+            ],
+        }
+    }
+
+    /// A per-sample attribute of the chain, restricted to this piece.
+    fn take(&self, values: &[f32]) -> Vec<f32> {
+        match &self.index {
+            None => values.to_vec(),
+            Some(ix) => ix.iter().filter_map(|&i| values.get(i).copied()).collect(),
+        }
+    }
 }
 
 /// Splits and moves one chain; single-sample pieces come back as dots.
@@ -146,8 +186,12 @@ fn move_chain(
     ft: &FeatureTransform,
     params: &FitParams,
     dots: &mut Vec<(Point, Point)>,
+    coherent: bool,
 ) -> Vec<Ends> {
-    let targets: Vec<Point> = samples.iter().map(|&p| nearest(ft, p)).collect();
+    let mut targets: Vec<Point> = samples.iter().map(|&p| nearest(ft, p)).collect();
+    if coherent {
+        targets = coherent_targets(samples, &targets, closed);
+    }
     match pieces(samples, &targets, closed) {
         None => vec![Ends {
             moved: refit(&targets, &own_fit.structure),
@@ -155,6 +199,7 @@ fn move_chain(
             fixed_samples: samples.to_vec(),
             moved_samples: targets,
             closed,
+            index: None,
         }],
         Some(list) => {
             let mut out = Vec::new();
@@ -172,11 +217,52 @@ fn move_chain(
                     fixed_samples: s,
                     moved_samples: t,
                     closed: false,
+                    index: Some(idx),
                 });
             }
             out
         }
     }
+}
+
+/// How many samples either way the displacement of a line-layer stroke
+/// is averaged over.
+const COHERENT_RADIUS: usize = 8;
+
+/// The targets of a line-layer stroke's samples moved coherently: each
+/// sample moves by the mean displacement to the nearest ink of its
+/// neighbourhood along the stroke (±[`COHERENT_RADIUS`] samples), so the
+/// stroke bends smoothly towards the other portrait's lines instead of
+/// tearing where neighbouring samples' nearest ink lies on different
+/// lines. Its weight fades to nothing on the way (the other portrait's
+/// own line takes over), so it need not land on the ink exactly.
+fn coherent_targets(samples: &[Point], targets: &[Point], closed: bool) -> Vec<Point> {
+    let n = samples.len() as isize;
+    let d: Vec<Point> = samples
+        .iter()
+        .zip(targets)
+        .map(|(p, q)| [q[0] - p[0], q[1] - p[1]])
+        .collect();
+    let r = COHERENT_RADIUS as isize;
+    (0..n)
+        .map(|i| {
+            let (mut sx, mut sy, mut c) = (0.0, 0.0, 0.0);
+            for j in i - r..=i + r {
+                let k = if closed {
+                    j.rem_euclid(n)
+                } else if (0..n).contains(&j) {
+                    j
+                } else {
+                    continue;
+                };
+                sx += d[k as usize][0];
+                sy += d[k as usize][1];
+                c += 1.0;
+            }
+            let p = samples[i as usize];
+            [p[0] + sx / c, p[1] + sy / c]
+        })
+        .collect()
 }
 
 fn moved_fit(fixed: &Fit, moved: Vec<Cubic>) -> Fit {
@@ -223,27 +309,45 @@ pub fn morph_scenes(
         regions: vec![],
         strokes: vec![],
         dots: vec![],
+        solids: vec![],
     };
     let mut end = start.clone();
     // Pass 0 moves A's curves onto B; pass 1 brings B's curves from A.
-    let mut from_a = (0, 0, 0);
+    let mut from_a = Counts::default();
     for (pass, (src, ft)) in [(a, &ft_b), (b, &ft_a)].into_iter().enumerate() {
         let mut loose = Vec::new();
         for s in &src.strokes {
             let mut singles = Vec::new();
-            let ends = move_chain(&s.samples, &s.fit, s.closed, ft, params, &mut singles);
+            let coherent = s.strength.is_some();
+            let ends = move_chain(
+                &s.samples,
+                &s.fit,
+                s.closed,
+                ft,
+                params,
+                &mut singles,
+                coherent,
+            );
             loose.extend(singles.into_iter().map(|(p, q)| (s.window, p, q)));
             for e in ends {
                 let fixed = Stroke {
                     window: s.window,
                     length: s.length,
                     closed: e.closed,
+                    strength: s.strength.as_deref().map(|v| e.take(v)),
+                    free_ends: e.free_ends(s.free_ends, s.samples.len(), s.closed),
+                    weight: s.weight,
                     samples: e.fixed_samples,
                     fit: e.fixed.clone(),
                 };
+                // A line of the line layer hands its weight over: it is
+                // drawn at no width where it arrives in the other
+                // portrait, whose own line there takes over, so the first
+                // frame is exactly A and the last exactly B.
                 let moved = Stroke {
                     samples: e.moved_samples,
                     fit: moved_fit(&e.fixed, e.moved),
+                    weight: if fixed.strength.is_some() { 0.0 } else { 1.0 },
                     ..fixed.clone()
                 };
                 push_ends(pass, fixed, moved, &mut start.strokes, &mut end.strokes);
@@ -257,7 +361,15 @@ pub fn morph_scenes(
             }
             // A one-sample piece of an outline draws nothing: it is dropped.
             let mut singles = Vec::new();
-            let ends = move_chain(&r.samples, &r.fit, r.closed, ft, params, &mut singles);
+            let ends = move_chain(
+                &r.samples,
+                &r.fit,
+                r.closed,
+                ft,
+                params,
+                &mut singles,
+                false,
+            );
             for e in ends {
                 let fixed = Region {
                     hole: r.hole,
@@ -280,20 +392,31 @@ pub fn morph_scenes(
                 (
                     *d,
                     SceneDot {
-                        window: d.window,
                         at: nearest(ft, d.at),
+                        ..*d
                     },
                 )
             })
             .collect();
         for (window, p, q) in loose {
-            dots.push((SceneDot { window, at: p }, SceneDot { window, at: q }));
+            let dot = |at| SceneDot { window, at, r: 0.0 };
+            dots.push((dot(p), dot(q)));
         }
         for (fixed, moved) in dots {
             push_ends(pass, fixed, moved, &mut start.dots, &mut end.dots);
         }
+        // Solid areas stay where they are, for the caller to cross-fade.
+        for r in &src.solids {
+            start.solids.push(r.clone());
+            end.solids.push(r.clone());
+        }
         if pass == 0 {
-            from_a = (start.strokes.len(), start.regions.len(), start.dots.len());
+            from_a = Counts {
+                strokes: start.strokes.len(),
+                regions: start.regions.len(),
+                dots: start.dots.len(),
+                solids: start.solids.len(),
+            };
         }
     }
     Ok(ScenePair { start, end, from_a })
@@ -340,6 +463,7 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .map(|(x, y)| Stroke {
                 samples: lerp_samples(&x.samples, &y.samples),
                 fit: lerp_fit(&x.fit, &y.fit),
+                weight: x.weight + t * (y.weight - x.weight),
                 ..x.clone()
             })
             .collect(),
@@ -359,9 +483,10 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .iter()
             .zip(&b.dots)
             .map(|(x, y)| SceneDot {
-                window: x.window,
                 at: lerp_pt(x.at, y.at, t),
+                ..*x
             })
             .collect(),
+        solids: a.solids.clone(),
     }
 }

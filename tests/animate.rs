@@ -35,6 +35,16 @@ fn ink(img: &image::RgbaImage) -> Bitmap {
     })
 }
 
+/// The pixels a viewer sees as a line: at least a quarter covered. A line
+/// of the line layer thins as it hands its weight over in a morph, and a
+/// half-covered threshold would cut a faint line that is plainly there
+/// into dashes.
+fn seen_ink(img: &image::RgbaImage) -> Bitmap {
+    Bitmap::from_fn(img.width() as usize, img.height() as usize, |x, y| {
+        img.get_pixel(x as u32, y as u32).0[0] < 192
+    })
+}
+
 /// Fraction of pixels on which two images agree within a small tolerance.
 fn agreement(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
     assert_eq!(a.dimensions(), b.dimensions());
@@ -233,14 +243,15 @@ fn pixel_frames_start_at_a_and_end_at_b_and_strokes_stay_whole() {
         os("-o"),
         folder.as_os_str(),
     ]);
-    let comps =
-        |name: &str| ink(&image::open(folder.join(name)).unwrap().to_rgba8()).count_components8();
+    let comps = |name: &str| {
+        seen_ink(&image::open(folder.join(name)).unwrap().to_rgba8()).count_components8()
+    };
     let (c0, c1, c2) = (
         comps("frame_000.png"),
         comps("frame_001.png"),
         comps("frame_002.png"),
     );
-    let ends = (ia.count_components8() + ib.count_components8()) as f64 / 2.0;
+    let ends = (c0 + c2) as f64 / 2.0;
     eprintln!(
         "components: A {}, B {}, pixel-mode middle {pixel_mid} ({:.2}× the ends), stroke-mode frames {c0} {c1} {c2} (middle {:.2}× the ends)",
         ia.count_components8(),

@@ -14,7 +14,9 @@ use std::time::{Duration, Instant};
 use image::GrayImage;
 use proptest::prelude::*;
 
-use linemorph::style::{builtin, builtin_names, parse_style, BaseMode, Cap, Color, Join, Style};
+use linemorph::style::{
+    builtin, builtin_names, parse_style, BaseMode, Cap, Color, Dots, Join, Style,
+};
 
 #[allow(dead_code)]
 #[path = "../fuzz/src/lib.rs"]
@@ -78,13 +80,23 @@ fn style() -> impl Strategy<Value = Style> {
             0.0f32..=20.0,
             0.0f32..=10_000.0
         ])),
-        any::<bool>(),
+        prop_oneof![Just(Dots::Freckles), Just(Dots::All), Just(Dots::None)],
         0.0f32..=20.0,
         0.0f32..=5.0,
         any::<u64>(),
     );
     let fit = (0.05f32..=10.0, 1.0f32..=179.0);
-    (color(), base, detail, fit).prop_map(|(paper, b, d, f)| {
+    let lines = (
+        any::<bool>(),
+        0.0f32..=1.0,
+        0.1f32..=20.0,
+        0.1f32..=20.0,
+        0.0f32..=0.5,
+        prop_oneof![0.0f32..=20.0, 0.0f32..=10_000.0],
+        (0.3f32..=10.0, 0.5f32..=20.0, 0.5f32..=1.0),
+        (0.01f32..=1.0, 0.01f32..=1.0, 1u32..=4),
+    );
+    (color(), base, detail, fit, lines).prop_map(|(paper, b, d, f, l)| {
         let mut s = builtin("pen-and-ink").expect("built-in style");
         s.paper.color = paper;
         s.base.mode = b.0;
@@ -109,6 +121,14 @@ fn style() -> impl Strategy<Value = Style> {
         s.detail.seed = d.10;
         s.fit.tolerance = f.0;
         s.fit.corner_angle = f.1;
+        s.lines.draw = l.0;
+        s.lines.intensity = l.1;
+        s.lines.width_min = l.2;
+        s.lines.width_max = l.3;
+        s.lines.taper = l.4;
+        s.lines.min_length = l.5;
+        (s.lines.sigma_c, s.lines.sigma_m, s.lines.rho) = l.6;
+        (s.lines.tau, s.lines.tau_low, s.lines.passes) = l.7;
         s
     })
 }

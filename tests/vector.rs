@@ -105,6 +105,39 @@ fn svg_and_raster_renderers_agree() {
     }
 }
 
+/// Whether every number in `text` has at most two decimals, including
+/// numbers written without a leading zero (`.5`, `-.05`), as compact path
+/// data writes them.
+fn at_most_two_decimals(text: &str) -> Result<(), String> {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit) {
+            let digits = bytes[i + 1..]
+                .iter()
+                .take_while(|c| c.is_ascii_digit())
+                .count();
+            if digits > 2 {
+                let end = (i + 1 + digits).min(text.len());
+                return Err(text[i.saturating_sub(8)..end].to_owned());
+            }
+            i += 1 + digits;
+        } else {
+            i += 1;
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn two_decimals_are_checked_in_every_spelling() {
+    assert!(at_most_two_decimals("M1 2.25L.5-.05 3.1z").is_ok());
+    assert!(at_most_two_decimals("M1 2L.125 3").is_err());
+    assert!(at_most_two_decimals("l-.005 1").is_err());
+    assert!(at_most_two_decimals("h12.345").is_err());
+    assert!(at_most_two_decimals("v1.").is_ok());
+}
+
 #[test]
 fn svg_has_windows_lengths_and_short_numbers() {
     let dir = scratch("svg");
@@ -117,44 +150,50 @@ fn svg_has_windows_lengths_and_short_numbers() {
     ]);
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("viewBox=\"0 0 512 600\""));
-    for id in ["base", "LE", "RE", "LC", "RC", "FH"] {
-        assert!(text.contains(&format!("<g id=\"{id}\"")), "group {id}");
+    assert!(text.contains("<g id=\"lines\""), "the line layer");
+    if let Err(e) = at_most_two_decimals(&text) {
+        panic!("a number with more than two decimals: {e}");
     }
-    let strokes = text.matches("data-length=").count();
-    assert!(strokes >= 10, "{strokes} detail strokes");
-    assert_eq!(strokes, text.matches("data-length=").count());
-    // Every number has at most two decimals.
-    let mut in_num = false;
-    let mut decimals = 0;
-    let mut seen_dot = false;
-    for ch in text.chars() {
-        if ch.is_ascii_digit() {
-            if seen_dot {
-                decimals += 1;
-                assert!(decimals <= 2, "a number with more than two decimals");
-            }
-            in_num = true;
-        } else if ch == '.' && in_num {
-            seen_dot = true;
-            decimals = 0;
-        } else {
-            in_num = false;
-            seen_dot = false;
-        }
-    }
-    // The strokes' lengths match the record's lines.
-    let rec_path = dir.join("rec.json");
+    // Without a line layer (two-tone), every line of the record is drawn,
+    // as a stroke of its window carrying its length.
+    let (tt, rec_path) = (dir.join("tt.svg"), dir.join("rec.json"));
     run(&[
         "portrait".as_ref(),
         sample("grace_hopper.jpg").as_os_str(),
+        "--style".as_ref(),
+        "two-tone".as_ref(),
         "-o".as_ref(),
-        out.as_os_str(),
+        tt.as_os_str(),
         "--flrec".as_ref(),
         rec_path.as_os_str(),
     ]);
+    let text = std::fs::read_to_string(&tt).unwrap();
+    for id in ["base", "LE", "RE", "LC", "RC", "FH"] {
+        assert!(text.contains(&format!("<g id=\"{id}\"")), "group {id}");
+    }
+    if let Err(e) = at_most_two_decimals(&text) {
+        panic!("a number with more than two decimals: {e}");
+    }
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rec_path).unwrap()).unwrap();
-    assert_eq!(rec["lines"].as_array().unwrap().len(), strokes);
+    let mut drawn: Vec<f64> = text
+        .split("data-length=\"")
+        .skip(1)
+        .map(|t| t[..t.find('"').unwrap()].parse().unwrap())
+        .collect();
+    let mut recorded: Vec<f64> = rec["lines"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["length"].as_f64().unwrap())
+        .collect();
+    assert!(recorded.len() >= 10, "{} lines", recorded.len());
+    drawn.sort_by(f64::total_cmp);
+    recorded.sort_by(f64::total_cmp);
+    assert_eq!(drawn.len(), recorded.len(), "one stroke per line");
+    for (d, r) in drawn.iter().zip(&recorded) {
+        assert!((d - r).abs() <= 0.006, "drawn length {d}, recorded {r}");
+    }
 }
 
 #[test]

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use linemorph::face::{align_to, is_aligned, layout_from_face, refine_eyes, Outside};
 use linemorph::morph::{correspondences, frame_bilevel, frame_grey};
 use linemorph::portrait::{
-    analyze, fit_params, line_art_scene, portrait_scene, style_lod, AnalysisOptions,
+    analyze, fit_params, line_art_scene, portrait_scene, style_lod, styled_record, AnalysisOptions,
 };
 use linemorph::raster::dt::Metric;
 use linemorph::raster::luma::luma;
@@ -21,7 +21,7 @@ use linemorph::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use linemorph::render::styling::style_scene;
 use linemorph::render::View;
 use linemorph::scene::Scene;
-use linemorph::stroke_morph::{lerp_scene, morph_scenes, RegionMotion, ScenePair};
+use linemorph::stroke_morph::{lerp_scene, morph_scenes, Counts, RegionMotion, ScenePair};
 use linemorph::style::{BaseMode, Style};
 
 use super::input::{load_with, LimitArgs, LoadedPhoto, PhotoArgs};
@@ -179,9 +179,11 @@ fn scene_of(photo: &LoadedPhoto, style: &Style) -> Scene {
     if photo.art {
         return line_art_scene(&photo.luma, style);
     }
-    let analysis = analyze(&photo.luma, &photo.layout, &AnalysisOptions::default());
-    let rec = style_lod(photo.layout.face.w as f32, style).apply(&analysis.flrec);
-    portrait_scene(&analysis, &rec, style)
+    let opts = AnalysisOptions::default().for_style(style);
+    let analysis = analyze(&photo.luma, &photo.layout, &opts);
+    let lod = style_lod(photo.layout.face.w as f32, style);
+    let rec = styled_record(&analysis, &lod, style);
+    portrait_scene(&analysis, &rec, &lod, style)
 }
 
 /// Which items of one kind a part of the animation takes.
@@ -193,9 +195,10 @@ enum Side {
     All,
 }
 
-/// A scene pair restricted to some of its strokes, regions and dots.
-fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side) -> ScenePair {
-    let (ns, nr, nd) = pair.from_a;
+/// A scene pair restricted to some of its strokes, regions, dots and
+/// solids.
+fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Side) -> ScenePair {
+    let n = pair.from_a;
     fn keep<T: Clone>(v: &[T], n: usize, side: Side) -> Vec<T> {
         let n = n.min(v.len());
         match side {
@@ -208,9 +211,10 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side) -> ScenePa
     let pick = |s: &Scene| Scene {
         width: s.width,
         height: s.height,
-        strokes: keep(&s.strokes, ns, strokes),
-        regions: keep(&s.regions, nr, regions),
-        dots: keep(&s.dots, nd, dots),
+        strokes: keep(&s.strokes, n.strokes, strokes),
+        regions: keep(&s.regions, n.regions, regions),
+        dots: keep(&s.dots, n.dots, dots),
+        solids: keep(&s.solids, n.solids, solids),
     };
     let count = |side: Side, n: usize| {
         if side == Side::B || side == Side::None {
@@ -222,14 +226,19 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side) -> ScenePa
     ScenePair {
         start: pick(&pair.start),
         end: pick(&pair.end),
-        from_a: (count(strokes, ns), count(regions, nr), count(dots, nd)),
+        from_a: Counts {
+            strokes: count(strokes, n.strokes),
+            regions: count(regions, n.regions),
+            dots: count(dots, n.dots),
+            solids: count(solids, n.solids),
+        },
     }
 }
 
 /// The parts of the animation, drawn in order, with their cross-fades: the
-/// whole morph; or, when regions fade, the static regions of A fading out
-/// and B's fading in under the moving strokes; or, with `--crossfade`,
-/// A's half fading out and B's fading in.
+/// whole morph, with the line layer's solid areas (and the regions, when
+/// they fade) of A fading out and B's fading in under the moving strokes;
+/// or, with `--crossfade`, A's half fading out and B's fading in.
 fn parts(
     pair: &ScenePair,
     motion: RegionMotion,
@@ -237,19 +246,30 @@ fn parts(
 ) -> Vec<(ScenePair, Option<(f32, f32)>)> {
     use Side::*;
     if crossfade {
-        vec![
-            (subset(pair, A, A, A), Some((1.0, 0.0))),
-            (subset(pair, B, B, B), Some((0.0, 1.0))),
-        ]
-    } else if motion == RegionMotion::Fade {
-        vec![
-            (subset(pair, None, A, None), Some((1.0, 0.0))),
-            (subset(pair, None, B, None), Some((0.0, 1.0))),
-            (subset(pair, All, None, All), Option::None),
-        ]
-    } else {
-        vec![(pair.clone(), Option::None)]
+        return vec![
+            (subset(pair, A, A, A, A), Some((1.0, 0.0))),
+            (subset(pair, B, B, B, B), Some((0.0, 1.0))),
+        ];
     }
+    let (fading, moving) = if motion == RegionMotion::Fade {
+        ((A, B), None)
+    } else {
+        ((None, None), All)
+    };
+    let mut out = vec![
+        (subset(pair, None, fading.0, None, A), Some((1.0, 0.0))),
+        (subset(pair, None, fading.1, None, B), Some((0.0, 1.0))),
+        (subset(pair, All, moving, All, None), Option::None),
+    ];
+    // A part with nothing in it draws nothing: leave it out.
+    out.retain(|(p, _)| {
+        let s = &p.start;
+        !(s.strokes.is_empty() && s.regions.is_empty() && s.dots.is_empty() && s.solids.is_empty())
+    });
+    if out.is_empty() {
+        out.push((pair.clone(), Option::None));
+    }
+    out
 }
 
 /// The frame parameters `t` in play order: 0..=k, then back for ping-pong.

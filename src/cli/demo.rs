@@ -7,7 +7,9 @@ use std::time::Instant;
 use clap::Args;
 
 use linemorph::face::regions_json;
-use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod, AnalysisOptions};
+use linemorph::portrait::{
+    analyze, line_art_scene, portrait_drawing, style_lod, Analysis, AnalysisOptions,
+};
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
@@ -73,7 +75,6 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             face: None,
             regions: None,
         })?;
-        let analysis = analyze(&photo.luma, &photo.layout, &AnalysisOptions::default());
         let (w, h) = photo.rgb.dimensions();
         let out = |name: String| a.out.join(name);
         let overlay = regions_overlay(&photo.rgb, &photo.layout);
@@ -82,13 +83,24 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             &out(format!("{stem}.regions.json")),
             regions_json(&photo.layout).as_bytes(),
         )?;
-        let mut lines = 0;
+        let (mut lines, mut threshold) = (0, 0);
+        // Styles that ask for the same analysis share it.
+        let mut analysed: Option<(AnalysisOptions, Analysis)> = None;
         for &style_name in builtin_names() {
             let style = builtin(style_name).ok_or_else(|| {
                 CliError::internal(format!("built-in style {style_name} is missing"))
             })?;
+            let opts = AnalysisOptions::default().for_style(&style);
+            if analysed.as_ref().is_none_or(|(o, _)| *o != opts) {
+                let analysis = analyze(&photo.luma, &photo.layout, &opts);
+                analysed = Some((opts, analysis));
+            }
+            let Some((_, analysis)) = &analysed else {
+                continue;
+            };
+            threshold = analysis.threshold;
             let lod = style_lod(photo.layout.face.w as f32, &style);
-            let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
+            let (rec, drawing) = portrait_drawing(analysis, &lod, &style);
             lines = rec.lines.len();
             let view = View::whole(w, h);
             write_atomic(
@@ -107,7 +119,7 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
         }
         println!(
             "{stem}: {w}×{h}, threshold {}, {lines} lines ({:.2} s) -> {}/{stem}.*",
-            analysis.threshold,
+            threshold,
             start.elapsed().as_secs_f64(),
             a.out.display()
         );

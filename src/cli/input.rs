@@ -557,6 +557,7 @@ impl AnalysisArgs {
                 (None, ThresholdFrom::Face) => ThresholdSource::Face,
                 (None, ThresholdFrom::Image) => ThresholdSource::Image,
             },
+            ..AnalysisOptions::default()
         })
     }
 }

@@ -103,8 +103,8 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         check_not_input(f, &inputs)?;
         check_distinct(&[&a.output, f])?;
     }
-    let opts = a.analysis.options()?;
     let style = load_style(&a.style)?;
+    let opts = a.analysis.options()?.for_style(&style);
     let photo = load(&a.photo)?;
     let (w, h) = photo.rgb.dimensions();
     let mut view = match a.view {

@@ -56,7 +56,8 @@ pub fn run(a: PreviewArgs) -> Result<(), CliError> {
         h: face.h as f32,
         zoom,
     };
-    let analysis = analyze(&photo.luma, &photo.layout, &AnalysisOptions::default());
+    let opts = AnalysisOptions::default().for_style(&style);
+    let analysis = analyze(&photo.luma, &photo.layout, &opts);
     let mut lod = style_lod(photo.layout.face.w as f32, &style);
     lod.zoom = zoom.max(1.0);
     let (_, drawing) = portrait_drawing(&analysis, &lod, &style);

@@ -22,7 +22,8 @@ pub struct FeatureLine {
     pub points: Vec<[f32; 2]>,
 }
 
-/// An isolated skeleton pixel: a freckle or a pore.
+/// A dot: an isolated skeleton pixel (a freckle or a pore), or a freckle
+/// found as a dark blob on the skin.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Dot {
     /// The window it was found in.
@@ -31,6 +32,14 @@ pub struct Dot {
     pub x: f32,
     /// Vertical position, photo pixels.
     pub y: f32,
+    /// The mark's radius in photo pixels, for a freckle found as a blob;
+    /// 0 for a skeleton pixel (drawn at the style's dot radius).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub r: f32,
+}
+
+fn is_zero(v: &f32) -> bool {
+    *v == 0.0
 }
 
 /// A window as it appears in the record.

@@ -1,6 +1,7 @@
 //! From pixels to lines: skeleton tracking into the feature-line record.
 
 pub mod bezier;
+pub mod coherent;
 pub mod fit;
 pub mod flrec;
 pub mod outline;

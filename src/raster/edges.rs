@@ -485,6 +485,28 @@ pub fn log_edges(img: &GrayF, sigma: f32, slope_threshold: f32) -> Bitmap {
 /// hysteresis (explicit stack, never recursion); about six whole-image
 /// buffers.
 pub fn canny(img: &GrayF, sigma: f32, low: f32, high: f32) -> Bitmap {
+    canny_scaled(img, sigma, low, high, |max| max)
+}
+
+/// [`canny`] with thresholds that are not relative to the image's largest
+/// gradient but steps: `low` and `high` are the intensity steps (in the
+/// image's units) whose blurred edge just passes, so the same contrast is
+/// an edge in every photo whatever else it holds.
+pub fn canny_steps(img: &GrayF, sigma: f32, low: f32, high: f32) -> Bitmap {
+    // A unit step blurred by σ has a peak Sobel gradient of 1/(σ√(2π)).
+    let unit = 1.0 / (sigma.max(1e-3) * (2.0 * std::f32::consts::PI).sqrt());
+    canny_scaled(img, sigma, low, high, |_| unit)
+}
+
+/// The body of [`canny`]: `scale(max)` turns the thresholds into gradient
+/// magnitudes, given the largest one.
+fn canny_scaled(
+    img: &GrayF,
+    sigma: f32,
+    low: f32,
+    high: f32,
+    scale: impl Fn(f32) -> f32,
+) -> Bitmap {
     let (w, h) = (img.width(), img.height());
     let mut out = Bitmap::new(w, h);
     if w == 0 || h == 0 {
@@ -496,8 +518,8 @@ pub fn canny(img: &GrayF, sigma: f32, low: f32, high: f32) -> Bitmap {
     if max <= FLAT {
         return out;
     }
-    let hi = high * max;
-    let lo = low.min(high) * max;
+    let hi = high * scale(max);
+    let lo = low.min(high) * scale(max);
 
     // Suppression, writing a padded state map: 0 = not an edge, 1 = weak
     // candidate, 2 = edge. The zero frame stops the hysteresis walk at the

@@ -7,11 +7,11 @@ use lyon::algorithms::hatching::{HatchSegment, Hatcher, HatchingOptions, Regular
 use lyon::math::{point, Angle};
 use lyon::path::Path as LyonPath;
 
-use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, SubPath};
+use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPath};
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
-use crate::scene::{Scene, Stroke};
-use crate::style::{BaseMode, Cap, Color, Join, Style};
+use crate::scene::{Region, Scene, Stroke};
+use crate::style::{BaseMode, Cap, Color, Dots, Join, Lines, Style};
 
 fn rgb(c: Color) -> [u8; 3] {
     [c.r, c.g, c.b]
@@ -80,53 +80,247 @@ fn jittered(cubics: &[Cubic], amp: f32, rng: &mut SplitMix) -> Vec<Cubic> {
         .collect()
 }
 
-/// Points per cubic segment of a tapered outline. A fixed count, not a
-/// flattening tolerance: the outlines of a stroke's start and end shapes in
-/// a morph then have the same number of vertices, so SMIL can interpolate
-/// them.
-const TAPER_STEPS: usize = 8;
-
-/// The outline of an open stroke whose width narrows towards both ends, as
-/// a closed polygon. The width profile is
-/// `width · √(min(1, s / (taper·L), (L − s) / (taper·L)))` along the arc
-/// length `s`: blunt like a pen set down and lifted, not a needle.
-/// Its vertex count depends only on the number of segments.
-fn tapered_outline(cubics: &[Cubic], width: f32, taper: f32) -> Option<SubPath> {
-    let mut pts = vec![cubics.first()?.p0];
-    for c in cubics {
-        pts.extend((1..=TAPER_STEPS).map(|j| c.eval(j as f32 / TAPER_STEPS as f32)));
+/// The outline of an open stroke of varying width that narrows towards
+/// its free ends, as a closed path of cubics: each segment of the centre
+/// line is offset to both sides by moving its control points along the
+/// normals at its ends (the classic approximation of an offset curve,
+/// close for widths small beside the curvature, as a pen line's are), so
+/// the outline has as many segments per side as the centre line and an SVG
+/// writes it in about twice the space, not the dozens of points a polygon
+/// takes. `width(k, t)` is the full width at parameter `t` of segment `k`,
+/// taken at the segment's ends and thirds; it is multiplied by the taper
+/// profile `√(min(1, s / (taper·L), (L − s) / (taper·L)))` along the arc
+/// length `s` (each term only at a free end): blunt like a pen set down
+/// and lifted, not a needle. An end that is not free is rounded, so lines
+/// that meet at a junction join without a notch. The command structure
+/// depends only on the number of segments and which ends are free, so the
+/// outlines of a stroke's two ends in a morph interpolate.
+fn tapered_outline(
+    cubics: &[Cubic],
+    width: impl Fn(usize, f32) -> f32,
+    taper: f32,
+    free: [bool; 2],
+) -> Option<SubPath> {
+    let n = cubics.len();
+    if n == 0 {
+        return None;
     }
-    let mut s = vec![0.0f32; pts.len()];
-    for i in 1..pts.len() {
-        s[i] = s[i - 1] + (pts[i][0] - pts[i - 1][0]).hypot(pts[i][1] - pts[i - 1][1]);
-    }
-    let total = *s.last()?;
+    // Arc length along the chain, per segment the mean of chord and
+    // control polygon (a fair estimate for the gentle curves of a fit).
+    let seg_len: Vec<f32> = cubics
+        .iter()
+        .map(|c| 0.5 * (dist(c.p0, c.p1) + dist(c.p1, c.p2) + dist(c.p2, c.p3) + dist(c.p0, c.p3)))
+        .collect();
+    let total: f32 = seg_len.iter().sum();
     let ramp = (taper * total).max(1e-3);
-    let mut left = Vec::with_capacity(2 * pts.len());
-    let mut right = Vec::with_capacity(pts.len());
-    for i in 0..pts.len() {
-        let (a, b) = (pts[i.saturating_sub(1)], pts[(i + 1).min(pts.len() - 1)]);
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let n = dx.hypot(dy);
-        // A degenerate (zero-length) stretch has no direction: no offset.
-        let (nx, ny) = if n > 1e-6 {
-            (-dy / n, dx / n)
-        } else {
-            (0.0, 0.0)
-        };
-        let f = (s[i] / ramp)
-            .min((total - s[i]) / ramp)
-            .clamp(0.0, 1.0)
-            .sqrt();
+    let profile = |s: f32| {
+        let mut f = 1.0f32;
+        if taper > 0.0 && free[0] {
+            f = f.min(s / ramp);
+        }
+        if taper > 0.0 && free[1] {
+            f = f.min((total - s) / ramp);
+        }
         // A hair of width at the tips keeps them visible when rasterized.
-        let half = 0.5 * width * f.max(0.08);
-        left.push([pts[i][0] + nx * half, pts[i][1] + ny * half]);
-        right.push([pts[i][0] - nx * half, pts[i][1] - ny * half]);
-    }
-    right.reverse();
-    left.extend(right);
-    SubPath::from_points(&left, true)
+        f.clamp(0.0, 1.0).sqrt().max(0.08)
+    };
+    let normals = break_normals(cubics, false);
+    // Half widths at each segment's ends and thirds.
+    let mut start = 0.0f32;
+    let halves: Vec<[f32; 4]> = cubics
+        .iter()
+        .enumerate()
+        .map(|(k, _)| {
+            let h = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+                .map(|t| 0.5 * width(k, t) * profile(start + t * seg_len[k]));
+            start += seg_len[k];
+            h
+        })
+        .collect();
+    let side =
+        |k: usize, sign: f32| offset_cubic(&cubics[k], normals[k], normals[k + 1], halves[k], sign);
+    let mut segs = Vec::with_capacity(4 * n + 6);
+    let left: Vec<Cubic> = (0..n).map(|k| side(k, 1.0)).collect();
+    let right: Vec<Cubic> = (0..n).rev().map(|k| side(k, -1.0)).collect();
+    segs.extend(left.iter().map(|c| Seg::Cubic(c.p1, c.p2, c.p3)));
+    let last = &cubics[n - 1];
+    let end = |p: Point, nn: Point, h: f32, segs: &mut Vec<Seg>, free: bool, to: Point| {
+        if free {
+            segs.push(Seg::Line(to));
+        } else {
+            round_cap(p, nn, h, segs);
+        }
+    };
+    end(
+        last.p3,
+        normals[n],
+        halves[n - 1][3],
+        &mut segs,
+        free[1],
+        right[0].p3,
+    );
+    segs.extend(right.iter().map(|c| Seg::Cubic(c.p2, c.p1, c.p0)));
+    let first = &cubics[0];
+    let back = [-normals[0][0], -normals[0][1]];
+    end(first.p0, back, halves[0][0], &mut segs, free[0], left[0].p0);
+    Some(SubPath {
+        start: left[0].p0,
+        segs,
+        closed: true,
+    })
 }
+
+/// The outline of a closed stroke of varying width: its two offset loops,
+/// the outer one way round and the inner the other, so a non-zero fill
+/// paints the ring between them.
+fn ring_outline(cubics: &[Cubic], width: impl Fn(usize, f32) -> f32) -> Option<Vec<SubPath>> {
+    let n = cubics.len();
+    if n == 0 {
+        return None;
+    }
+    let normals = break_normals(cubics, true);
+    let side = |sign: f32| -> Vec<Cubic> {
+        (0..n)
+            .map(|k| {
+                let h = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| 0.5 * width(k, t));
+                offset_cubic(&cubics[k], normals[k], normals[k + 1], h, sign)
+            })
+            .collect()
+    };
+    let left = side(1.0);
+    let right: Vec<Cubic> = side(-1.0).into_iter().rev().collect();
+    let outer = SubPath {
+        start: left[0].p0,
+        segs: left.iter().map(|c| Seg::Cubic(c.p1, c.p2, c.p3)).collect(),
+        closed: true,
+    };
+    let inner = SubPath {
+        start: right[0].p3,
+        segs: right.iter().map(|c| Seg::Cubic(c.p2, c.p1, c.p0)).collect(),
+        closed: true,
+    };
+    Some(vec![outer, inner])
+}
+
+/// The unit normals at the breaks of a chain of cubics (`n + 1` of them):
+/// at the ends the end tangents' (for a closed chain the seam's bisector),
+/// inside the bisector of the two segments' normals.
+fn break_normals(cubics: &[Cubic], closed: bool) -> Vec<Point> {
+    let n = cubics.len();
+    let end_normal = |c: &Cubic, at_end: bool| {
+        let d = if at_end {
+            first_nonzero(&[sub(c.p3, c.p2), sub(c.p3, c.p1), sub(c.p3, c.p0)])
+        } else {
+            first_nonzero(&[sub(c.p1, c.p0), sub(c.p2, c.p0), sub(c.p3, c.p0)])
+        };
+        unit([-d[1], d[0]])
+    };
+    let bisect = |a: Point, b: Point| {
+        let m = unit([a[0] + b[0], a[1] + b[1]]);
+        if m == [0.0, 0.0] {
+            a
+        } else {
+            m
+        }
+    };
+    let mut normals = Vec::with_capacity(n + 1);
+    let (first, last) = (
+        end_normal(&cubics[0], false),
+        end_normal(&cubics[n - 1], true),
+    );
+    normals.push(if closed { bisect(last, first) } else { first });
+    for k in 1..n {
+        normals.push(bisect(
+            end_normal(&cubics[k - 1], true),
+            end_normal(&cubics[k], false),
+        ));
+    }
+    normals.push(if closed { normals[0] } else { last });
+    normals
+}
+
+/// A cubic offset to one side (`sign` ±1) by the half widths `h` at its
+/// ends and thirds: its control points moved along the normals at its ends.
+fn offset_cubic(c: &Cubic, n0: Point, n1: Point, h: [f32; 4], sign: f32) -> Cubic {
+    let off = |p: Point, nn: Point, h: f32| [p[0] + sign * nn[0] * h, p[1] + sign * nn[1] * h];
+    Cubic {
+        p0: off(c.p0, n0, h[0]),
+        p1: off(c.p1, n0, h[1]),
+        p2: off(c.p2, n1, h[2]),
+        p3: off(c.p3, n1, h[3]),
+    }
+}
+
+/// The half disc at an end `p` from its side `p + h·n` round to `p − h·n`,
+/// turning through the direction `(n.y, −n.x)`, as two quarter-circle
+/// cubics.
+fn round_cap(p: Point, n: Point, h: f32, segs: &mut Vec<Seg>) {
+    const K: f32 = 0.552_284_8;
+    let d = [n[1], -n[0]];
+    let at = |a: f32, b: f32| {
+        [
+            p[0] + h * (a * n[0] + b * d[0]),
+            p[1] + h * (a * n[1] + b * d[1]),
+        ]
+    };
+    segs.push(Seg::Cubic(at(1.0, K), at(K, 1.0), at(0.0, 1.0)));
+    segs.push(Seg::Cubic(at(-K, 1.0), at(-1.0, K), at(-1.0, 0.0)));
+}
+
+fn dist(a: Point, b: Point) -> f32 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn sub(a: Point, b: Point) -> Point {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn unit(v: Point) -> Point {
+    let n = v[0].hypot(v[1]);
+    if n > 1e-6 {
+        [v[0] / n, v[1] / n]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+/// The first vector of `vs` that is not (nearly) zero, or zero.
+fn first_nonzero(vs: &[Point]) -> Point {
+    vs.iter()
+        .copied()
+        .find(|v| v[0].hypot(v[1]) > 1e-6)
+        .unwrap_or([0.0, 0.0])
+}
+
+/// A line-layer stroke's width at parameter `t` of segment `k`: its
+/// strength there (interpolated between the samples the segment covers)
+/// mapped linearly from 0 to 1 onto `width_min..=width_max`.
+fn line_width(stroke: &Stroke, strength: &[f32], lines: &Lines, k: usize, t: f32) -> f32 {
+    let n = strength.len();
+    let b = &stroke.fit.structure.breaks;
+    let s = match (b.get(k), b.get(k + 1)) {
+        (Some(&i0), Some(&i1)) if n > 0 => {
+            let at = i0 as f32 + t * (i1 as f32 - i0 as f32);
+            let (lo, frac) = (at.floor(), at - at.floor());
+            let get = |i: usize| strength[i % n];
+            get(lo as usize) * (1.0 - frac) + get(lo as usize + 1) * frac
+        }
+        _ => strength.first().copied().unwrap_or(1.0),
+    };
+    strength_width(s, lines)
+}
+
+/// The width of a line of strength `s`, see [`line_width`].
+fn strength_width(s: f32, lines: &Lines) -> f32 {
+    let u = s.clamp(0.0, 1.0);
+    let max = lines.width_max.max(lines.width_min);
+    lines.width_min + u * (max - lines.width_min)
+}
+
+/// A freckle is drawn at this fraction of its radius in the photo (or the
+/// style's dot radius, if larger): a little smaller than the mark, as a
+/// pen dot is.
+const FRECKLE_SIZE: f32 = 0.7;
 
 /// A circle of radius `r` as four cubics.
 fn circle(c: Point, r: f32) -> SubPath {
@@ -141,17 +335,14 @@ fn circle(c: Point, r: f32) -> SubPath {
     ];
     SubPath {
         start: p(r, 0.0),
-        segs: segs
-            .iter()
-            .map(|&(a, b, e)| super::drawing::Seg::Cubic(a, b, e))
-            .collect(),
+        segs: segs.iter().map(|&(a, b, e)| Seg::Cubic(a, b, e)).collect(),
         closed: true,
     }
 }
 
 /// Hatch lines inside the regions (even-odd) at `angle` degrees, `spacing`
 /// pixels apart, as two-point sub-paths.
-fn hatch_lines(scene: &Scene, angle: f32, spacing: f32) -> Vec<SubPath> {
+fn hatch_lines(regions: &[&Region], angle: f32, spacing: f32) -> Vec<SubPath> {
     // lyon's hatcher unwraps its first edge, so it must get at least one:
     // a polygon of non-zero area has edges in every direction.
     let has_area = |pts: &[Point]| {
@@ -163,8 +354,7 @@ fn hatch_lines(scene: &Scene, angle: f32, spacing: f32) -> Vec<SubPath> {
             .sum();
         pts.len() >= 3 && a.is_finite() && a.abs() > 1e-3
     };
-    let shapes: Vec<&[Point]> = scene
-        .regions
+    let shapes: Vec<&[Point]> = regions
         .iter()
         .filter(|r| r.closed && has_area(&r.samples))
         .map(|r| r.samples.as_slice())
@@ -203,12 +393,23 @@ fn hatch_lines(scene: &Scene, angle: f32, spacing: f32) -> Vec<SubPath> {
     out
 }
 
+/// The regions the base draws: the two-tone regions, and the solid areas
+/// when no line layer draws them (line art's fills in a style without one).
+fn base_regions<'a>(scene: &'a Scene, style: &Style) -> Vec<&'a Region> {
+    let solids = if style.lines.draw {
+        &[][..]
+    } else {
+        &scene.solids[..]
+    };
+    scene.regions.iter().chain(solids).collect()
+}
+
 fn base_layer(scene: &Scene, style: &Style) -> Layer {
     let base = &style.base;
     let color = rgb(base.color);
+    let shapes = base_regions(scene, style);
     // Fills and hatching need closed shapes; an outline draws open pieces too.
-    let regions: Vec<SubPath> = scene
-        .regions
+    let regions: Vec<SubPath> = shapes
         .iter()
         .filter(|r| r.closed || base.mode == BaseMode::Outline)
         .filter_map(|r| SubPath::from_cubics(&r.fit.segments, r.closed))
@@ -239,12 +440,12 @@ fn base_layer(scene: &Scene, style: &Style) -> Layer {
                 join: LineJoin::Miter,
             };
             let mut items = vec![item(
-                hatch_lines(scene, base.hatch_angle, base.hatch_spacing),
+                hatch_lines(&shapes, base.hatch_angle, base.hatch_spacing),
                 paint,
             )];
             if base.cross_hatch {
                 items.push(item(
-                    hatch_lines(scene, base.hatch_angle + 90.0, base.hatch_spacing),
+                    hatch_lines(&shapes, base.hatch_angle + 90.0, base.hatch_spacing),
                     paint,
                 ));
             }
@@ -262,7 +463,7 @@ fn stroke_item(stroke: &Stroke, style: &Style, rng: &mut SplitMix) -> Option<Ite
     let cubics = jittered(&stroke.fit.segments, d.jitter, rng);
     let (path, paint) = if d.taper > 0.0 && !stroke.closed {
         (
-            tapered_outline(&cubics, d.width, d.taper)?,
+            tapered_outline(&cubics, |_, _| d.width, d.taper, stroke.free_ends)?,
             Paint::Fill { even_odd: false },
         )
     } else {
@@ -286,27 +487,78 @@ fn stroke_item(stroke: &Stroke, style: &Style, rng: &mut SplitMix) -> Option<Ite
     })
 }
 
+/// A stroke of the line layer as a filled outline whose width follows its
+/// strength (times its weight) and narrows at its free ends.
+fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
+    let l = &style.lines;
+    let width = |k, t| stroke.weight.clamp(0.0, 1.0) * line_width(stroke, strength, l, k, t);
+    let paths = if stroke.closed {
+        ring_outline(&stroke.fit.segments, width)?
+    } else {
+        vec![tapered_outline(
+            &stroke.fit.segments,
+            width,
+            l.taper,
+            stroke.free_ends,
+        )?]
+    };
+    Some(Item {
+        paths,
+        paint: Paint::Fill { even_odd: false },
+        color: rgb(l.color),
+        opacity: l.intensity,
+        window: None,
+        length: None,
+    })
+}
+
 /// Applies a style to a scene. Deterministic: the jitter's sequence depends
 /// only on the style's seed and the scene. Cost: linear in the scene's
 /// segments, plus hatching (linear in hatch lines × region edges crossed).
 pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
     let mut rng = SplitMix(style.detail.seed);
     let mut layers = vec![base_layer(scene, style)];
-    // Line art's lines first, in a `lines` group that only line art has;
-    // then one group per face window, kept even when empty so a portrait's
-    // document always has the same structure.
+    // The line layer and line art's lines first, in a `lines` group (left
+    // out when empty); then one group per face window, kept even when empty
+    // so a portrait's document always has the same structure.
     let groups = std::iter::once(None).chain(WindowName::ALL.map(Some));
     for window in groups {
-        let mut items: Vec<Item> = scene
-            .strokes
-            .iter()
-            .filter(|s| s.window == window)
-            .filter_map(|s| stroke_item(s, style, &mut rng))
-            .collect();
-        if style.detail.dots {
+        let mut items: Vec<Item> = Vec::new();
+        if window.is_none() && style.lines.draw {
+            let solids: Vec<SubPath> = scene
+                .solids
+                .iter()
+                .filter_map(|r| SubPath::from_cubics(&r.fit.segments, true))
+                .collect();
+            if !solids.is_empty() {
+                items.push(Item {
+                    paths: solids,
+                    paint: Paint::Fill { even_odd: true },
+                    color: rgb(style.lines.color),
+                    opacity: style.lines.intensity,
+                    window: None,
+                    length: None,
+                });
+            }
+        }
+        items.extend(
+            scene
+                .strokes
+                .iter()
+                .filter(|s| s.window == window)
+                .filter_map(|s| match &s.strength {
+                    Some(v) if style.lines.draw => line_item(s, v, style),
+                    // Line art's lines, in a style without a line layer.
+                    _ => stroke_item(s, style, &mut rng),
+                }),
+        );
+        if style.detail.dots != Dots::None {
             for dot in scene.dots.iter().filter(|d| d.window == window) {
                 items.push(Item {
-                    paths: vec![circle(dot.at, style.detail.dot_radius)],
+                    paths: vec![circle(
+                        dot.at,
+                        style.detail.dot_radius.max(FRECKLE_SIZE * dot.r),
+                    )],
                     paint: Paint::Fill { even_odd: false },
                     color: rgb(style.detail.color),
                     opacity: style.detail.intensity,

@@ -58,7 +58,8 @@ fn default_is_line_drawing_and_its_file_is_complete() {
     let (layer, errs) = parse_layer(builtin_source("line-drawing").unwrap());
     assert!(errs.is_empty());
     for (spec, v) in SPECS.iter().zip(&layer.values) {
-        assert_eq!(v.is_some(), spec.key != "min_length", "{}", spec.key);
+        let left_out = (spec.table, spec.key) == ("detail", "min_length");
+        assert_eq!(v.is_some(), !left_out, "[{}] {}", spec.table, spec.key);
     }
 }
 
@@ -69,9 +70,10 @@ fn builtins_differ_in_kind() {
     let two = builtin("two-tone").unwrap();
 
     assert_eq!(line.paper.color, Color::WHITE);
-    assert_eq!(line.base.mode, BaseMode::Outline);
-    assert_eq!(line.base.color, Color::BLACK);
-    assert!(line.base.outline_width <= 1.0);
+    assert_eq!(line.base.mode, BaseMode::None);
+    assert!(line.lines.draw && !two.lines.draw);
+    assert_eq!(line.lines.color, Color::BLACK);
+    assert!(line.lines.width_max > line.lines.width_min);
     assert_eq!(line.detail.width, 1.0);
     assert_eq!(line.detail.taper, 0.0);
     assert_eq!(line.detail.color, Color::BLACK);
@@ -151,7 +153,7 @@ fn resolver_is_asked_before_the_builtins() {
     };
     let s = parse_style("extends = \"two-tone\"", &mut resolve).unwrap();
     assert_eq!(s.detail.width, 9.0);
-    assert_eq!(s.base.mode, BaseMode::Outline); // the override has no extends
+    assert_eq!(s.base.mode, BaseMode::None); // the override has no extends
     assert_eq!(asked, ["two-tone"]);
 }
 
@@ -302,6 +304,10 @@ fn wrong_types() {
         ),
         (
             "[detail]\ndots = 1\n",
+            "must be one of \"freckles\", \"all\", \"none\", found an integer",
+        ),
+        (
+            "[lines]\ndraw = 1\n",
             "must be true or false, found an integer",
         ),
         (

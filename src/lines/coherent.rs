@@ -1,0 +1,500 @@
+//! The line layer of a portrait: the coherent lines (FDoG, see
+//! [`crate::raster::flow`]) of the whole photo, as thin lines with a
+//! strength at every point and solid ink areas.
+//!
+//! Steps: the luma is brought to a working size where the face is at most
+//! [`LineParams::max_face`] pixels wide (a huge face would draw its pores
+//! and single hairs); the ETF and FDoG run there. Line pixels start from
+//! seeds and grow by hysteresis along weaker response (`τ_low`), so a
+//! contour that fades for a stretch, as a jaw or the side of a nose does,
+//! stays one line. On the face (its box grown by [`FACE_MARGIN`]) a seed
+//! is any FDoG line pixel (`τ`); elsewhere it must also have a response of
+//! [`LineParams::background_contrast`] grey levels, so the banding of a
+//! dark backdrop or the weave of a jacket is not drawn as the face is, as
+//! an artist draws the face in full and the rest sparingly. Soft contours
+//! of the face (a jaw against the neck, the side of a nose), too wide for
+//! σc, are found by a second FDoG at half the size; its lines are added on
+//! the face where the fine scale has nothing near. The ink is split into
+//! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
+//! lash lines, dark hair) and thin lines, which are thinned and tracked.
+//! Everything is returned in photo pixels.
+
+use image::GrayImage;
+
+use super::bezier::Point;
+use super::outline::{trace_outlines, Contour};
+use super::track::{chain_length, track};
+use crate::face::Rect;
+use crate::raster::dt::feature_transform;
+use crate::raster::flow::{
+    fdog_lines, flow_dog, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
+};
+use crate::raster::thin::thin;
+use crate::raster::{Bitmap, GrayF};
+
+/// Settings of the line layer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineParams {
+    /// The edge tangent flow.
+    pub flow: FlowParams,
+    /// The FDoG (its `tau` picks the line seeds).
+    pub fdog: FdogParams,
+    /// The hysteresis threshold on `1 + tanh(H)`, ≥ `tau`: weaker line
+    /// pixels 8-connected to a seed are kept.
+    pub tau_low: f32,
+    /// FDoG passes (1 = plain; more paste the lines back and filter again).
+    pub passes: usize,
+    /// The largest face width, working pixels: a wider face is analysed on
+    /// the photo scaled down to this.
+    pub max_face: f32,
+    /// Ink deeper than this many working pixels from paper is a solid area.
+    pub solid_radius: f32,
+    /// Lines shorter than this many working pixels are dropped (specks).
+    pub min_length: f32,
+    /// Off the face, the least response of a line seed, grey levels.
+    pub background_contrast: f32,
+    /// Whether soft contours are sought at half size on the face.
+    pub coarse: bool,
+}
+
+/// How much the face box is grown on each side (as a fraction of its size)
+/// to take the region drawn in full: brows, ears, chin and hairline.
+pub const FACE_MARGIN: f32 = 0.25;
+
+impl Default for LineParams {
+    fn default() -> Self {
+        LineParams {
+            flow: FlowParams::default(),
+            fdog: FdogParams::default(),
+            tau_low: 0.85,
+            passes: 2,
+            max_face: 320.0,
+            solid_radius: 3.0,
+            min_length: 4.0,
+            background_contrast: 3.0,
+            coarse: true,
+        }
+    }
+}
+
+/// One thin line of the layer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InkLine {
+    /// Pixel centres along the line, photo pixels.
+    pub points: Vec<Point>,
+    /// Whether it is a closed loop.
+    pub closed: bool,
+    /// The line strength (`0..=1`, see [`line_strength`]) at each point.
+    pub strength: Vec<f32>,
+    /// Whether the first and the last point are free ends (where the line
+    /// stops, rather than meets others at a junction): only free ends taper.
+    pub free_ends: [bool; 2],
+    /// Length, photo pixels.
+    pub length: f32,
+}
+
+/// The line layer of a photo, in photo pixels.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct LineLayer {
+    /// The thin lines.
+    pub lines: Vec<InkLine>,
+    /// The boundaries of the solid areas (fill them even-odd), pixel-corner
+    /// coordinates.
+    pub solids: Vec<Contour>,
+    /// Every line-layer pixel at the working scale (lines and solids), for
+    /// telling what the layer already draws.
+    pub ink: Bitmap,
+    /// Photo pixels per working pixel (1 unless the face was scaled down).
+    pub unit: f32,
+}
+
+/// The line layer of a photo's luma for the face box `face` (photo
+/// pixels). Cost at a working size of `n` pixels: the ETF and FDoG (about
+/// 100 multiply-adds and 30 bilinear samples per pixel, in parallel over
+/// rows) and a quarter of that again for the coarse scale, three exact
+/// distance transforms, thinning and tracking, all O(n).
+pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLayer {
+    let face_width = face.w as f32;
+    let (w, h) = luma.dimensions();
+    if w == 0 || h == 0 {
+        return LineLayer {
+            unit: 1.0,
+            ..LineLayer::default()
+        };
+    }
+    let scale = if face_width > params.max_face && params.max_face > 0.0 {
+        params.max_face / face_width
+    } else {
+        1.0
+    };
+    let (ww, wh) = (
+        ((w as f32 * scale).round() as u32).max(1),
+        ((h as f32 * scale).round() as u32).max(1),
+    );
+    let work = if (ww, wh) == (w, h) {
+        GrayF::from_luma(luma)
+    } else {
+        GrayF::from_luma(&image::imageops::resize(
+            luma,
+            ww,
+            wh,
+            image::imageops::FilterType::Triangle,
+        ))
+    };
+    // The size actually used on each axis, after rounding.
+    let unit = w as f32 / ww as f32;
+    let on_face = face_region(face, unit, ww as usize, wh as usize);
+    let flow = tangent_flow(&work, &params.flow);
+    let tau_low = params.tau_low.max(params.fdog.tau);
+    let lines_of = |he: &GrayF| {
+        let seeds = fdog_lines(he, params.fdog.tau);
+        let seeds = Bitmap::from_fn(seeds.width(), seeds.height(), |x, y| {
+            seeds.get(x, y) && (on_face(x, y) || he.get(x, y) <= -params.background_contrast)
+        });
+        grow(&seeds, &fdog_lines(he, tau_low))
+    };
+    // Iterated FDoG: the lines kept are pasted onto the photo as black and
+    // the filter runs again with the same flow, which joins broken lines.
+    let mut he = flow_dog(&work, &flow, &params.fdog);
+    let mut ink = lines_of(&he);
+    for _ in 1..params.passes.max(1) {
+        let pasted = GrayF::from_fn(ww as usize, wh as usize, |x, y| {
+            if ink.get(x, y) {
+                0.0
+            } else {
+                work.get(x, y)
+            }
+        });
+        he = flow_dog(&pasted, &flow, &params.fdog);
+        ink = lines_of(&he);
+    }
+    let mut strength = GrayF::from_fn(he.width(), he.height(), |x, y| line_strength(he.get(x, y)));
+    // The soft contours of the face where the FDoG has no line, at half
+    // size: pieces shorter than 8 % of the face would be clutter; nearer
+    // than 2 % of the face (3 px at least: a coarse pixel is two) to an FDoG
+    // line, they are the same contour.
+    if params.coarse && ww >= 16 && wh >= 16 {
+        let min_piece = (0.08 * face_width / unit).max(8.0) as usize;
+        let gap = (0.02 * face_width / unit).max(3.0);
+        let extra = coarse_lines(&work, params);
+        add_far(
+            &mut ink,
+            &mut strength,
+            extra.into_iter(),
+            &on_face,
+            min_piece,
+            gap,
+        );
+    }
+    let (mut solid, mut thin_ink) = split_ink(&ink, params.solid_radius);
+    // Small solid pieces (beads along a dark band of hair) draw as the line
+    // they are part of; only areas of some size (brows, lash lines) are
+    // solid. At least (6 % of the face)².
+    let min_solid = (0.06 * face_width / unit).powi(2) as usize;
+    for piece in pieces(&solid) {
+        if piece.len() < min_solid {
+            for (x, y) in piece {
+                solid.set(x, y, false);
+                thin_ink.set(x, y, true);
+            }
+        }
+    }
+    let paper = Bitmap::from_fn(ink.width(), ink.height(), |x, y| !ink.get(x, y));
+    let depth = feature_transform(&paper).ok();
+    let skeleton = thin(&thin_ink);
+    let tracks = track(&skeleton);
+    let free = |p: Option<&(u32, u32)>| {
+        p.is_some_and(|&(x, y)| skeleton.ink_neighbours8(x as usize, y as usize) <= 1)
+    };
+    let to_photo = |(x, y): (u32, u32)| [(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit];
+    let lines = tracks
+        .lines
+        .into_iter()
+        .filter_map(|chain| {
+            let length = chain_length(&chain.points, chain.closed) as f32;
+            if length < params.min_length {
+                return None;
+            }
+            let raw: Vec<f32> = chain
+                .points
+                .iter()
+                .map(|&(x, y)| {
+                    let (x, y) = (x as usize, y as usize);
+                    let band = depth
+                        .as_ref()
+                        .map_or(0.0, |ft| band_strength(ft.distance(x, y)));
+                    strength.get(x, y).max(band)
+                })
+                .collect();
+            Some(InkLine {
+                free_ends: if chain.closed {
+                    [false; 2]
+                } else {
+                    [free(chain.points.first()), free(chain.points.last())]
+                },
+                points: chain.points.iter().map(|&p| to_photo(p)).collect(),
+                closed: chain.closed,
+                strength: smooth(&raw, chain.closed, 3),
+                length: length * unit,
+            })
+        })
+        .collect();
+    let solids = trace_outlines(&solid, 4)
+        .into_iter()
+        .map(|mut c| {
+            c.points.iter_mut().for_each(|p| {
+                p[0] *= unit;
+                p[1] *= unit;
+            });
+            c
+        })
+        .collect();
+    LineLayer {
+        lines,
+        solids,
+        ink,
+        unit,
+    }
+}
+
+/// The width of the band the FDoG draws about a line, as a strength: a
+/// band one pixel wide is 0, one five pixels wide (its centre 2.5 pixels
+/// from paper) 1. A line is drawn as wide as the band it came from or as
+/// its response says, whichever is wider: strong, dark features (a lash
+/// line, a brow, the mouth) draw wide bands.
+pub fn band_strength(depth: f32) -> f32 {
+    ((2.0 * depth - 1.0) / 4.0).clamp(0.0, 1.0)
+}
+
+/// Whether a working pixel lies on the face: inside the ellipse inscribed
+/// in the face box grown by [`FACE_MARGIN`].
+fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usize) -> bool {
+    let (cx, cy) = (
+        (face.x as f32 + face.w as f32 / 2.0) / unit,
+        (face.y as f32 + face.h as f32 / 2.0) / unit,
+    );
+    let (rx, ry) = (
+        (face.w as f32 * (0.5 + FACE_MARGIN) / unit).max(1.0),
+        (face.h as f32 * (0.5 + FACE_MARGIN) / unit).max(1.0),
+    );
+    move |x: usize, y: usize| {
+        let (dx, dy) = ((x as f32 + 0.5 - cx) / rx, (y as f32 + 0.5 - cy) / ry);
+        x < w && y < h && dx * dx + dy * dy <= 1.0
+    }
+}
+
+/// The pixels of `weak` 8-connected to a seed through `weak` pixels, and
+/// the seeds themselves.
+fn grow(seeds: &Bitmap, weak: &Bitmap) -> Bitmap {
+    let mut keep = seeds.clone();
+    let mut stack: Vec<(usize, usize)> = seeds.ink_pixels().collect();
+    while let Some((x, y)) = stack.pop() {
+        for (dx, dy) in Bitmap::NEIGHBOURS8 {
+            let (nx, ny) = (x as isize + dx, y as isize + dy);
+            if weak.get_or_paper(nx, ny) && !keep.get(nx as usize, ny as usize) {
+                keep.set(nx as usize, ny as usize, true);
+                stack.push((nx as usize, ny as usize));
+            }
+        }
+    }
+    keep
+}
+
+/// Sets the `extra` pixels (with their strengths) that lie on the face and
+/// more than `gap` pixels from `ink` as ink, in 8-connected pieces of at
+/// least `min_pixels` (shorter bits would be specks).
+fn add_far(
+    ink: &mut Bitmap,
+    strength: &mut GrayF,
+    extra: impl Iterator<Item = (usize, usize, f32)>,
+    on_face: &impl Fn(usize, usize) -> bool,
+    min_pixels: usize,
+    gap: f32,
+) {
+    let (w, h) = (ink.width(), ink.height());
+    let far = match feature_transform(ink) {
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ft.distance(x, y) > gap),
+        Err(_) => Bitmap::from_fn(w, h, |_, _| true),
+    };
+    let mut add = Bitmap::new(w, h);
+    let mut value = GrayF::new(w, h);
+    for (x, y, s) in extra {
+        if x < w && y < h && on_face(x, y) && far.get(x, y) {
+            add.set(x, y, true);
+            value.set(x, y, s);
+        }
+    }
+    for piece in pieces(&add) {
+        if piece.len() >= min_pixels {
+            for (x, y) in piece {
+                ink.set(x, y, true);
+                strength.set(x, y, value.get(x, y));
+            }
+        }
+    }
+}
+
+/// The 8-connected components of a bitmap's ink, as pixel lists.
+fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
+    let mut seen = Bitmap::new(b.width(), b.height());
+    let mut out = Vec::new();
+    for (x, y) in b.ink_pixels() {
+        if seen.get(x, y) {
+            continue;
+        }
+        seen.set(x, y, true);
+        let (mut piece, mut stack) = (Vec::new(), vec![(x, y)]);
+        while let Some((px, py)) = stack.pop() {
+            piece.push((px, py));
+            for (dx, dy) in Bitmap::NEIGHBOURS8 {
+                let (nx, ny) = (px as isize + dx, py as isize + dy);
+                if b.get_or_paper(nx, ny) && !seen.get(nx as usize, ny as usize) {
+                    seen.set(nx as usize, ny as usize, true);
+                    stack.push((nx as usize, ny as usize));
+                }
+            }
+        }
+        out.push(piece);
+    }
+    out
+}
+
+/// The skeleton of the lines of an FDoG at half size, at the full working
+/// size (each coarse pixel as its 2×2 block, so a line stays 8-connected),
+/// with their strengths.
+fn coarse_lines(work: &GrayF, params: &LineParams) -> Vec<(usize, usize, f32)> {
+    let (w, h) = (work.width(), work.height());
+    let (cw, ch) = (w.div_ceil(2), h.div_ceil(2));
+    // A 2×2 box average: the half-size image with no aliasing to speak of.
+    let small = GrayF::from_fn(cw, ch, |x, y| {
+        let p = |dx: usize, dy: usize| work.get((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1));
+        0.25 * (p(0, 0) + p(1, 0) + p(0, 1) + p(1, 1))
+    });
+    let flow = tangent_flow(&small, &params.flow);
+    let he = flow_dog(&small, &flow, &params.fdog);
+    let lines = hysteresis(&he, params.fdog.tau, params.tau_low.max(params.fdog.tau));
+    thin(&lines)
+        .ink_pixels()
+        .flat_map(|(x, y)| {
+            let s = line_strength(he.get(x, y));
+            [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(dx, dy)| (2 * x + dx, 2 * y + dy, s))
+        })
+        .collect()
+}
+
+/// A moving average of `v` over `±r` neighbours (wrapping when `closed`),
+/// so a line's width changes smoothly along it.
+fn smooth(v: &[f32], closed: bool, r: usize) -> Vec<f32> {
+    let n = v.len() as isize;
+    (0..n)
+        .map(|i| {
+            let (mut sum, mut count) = (0.0, 0.0);
+            for j in i - r as isize..=i + r as isize {
+                let k = if closed {
+                    j.rem_euclid(n)
+                } else if (0..n).contains(&j) {
+                    j
+                } else {
+                    continue;
+                };
+                sum += v[k as usize];
+                count += 1.0;
+            }
+            sum / count
+        })
+        .collect()
+}
+
+/// Ink split into solid areas and thin lines by an opening of radius
+/// `radius`: ink more than `radius` pixels from paper is the core of a
+/// solid area, which takes all ink within one pixel more than `radius` of
+/// that core (its anti-aliased rim stays with it); the rest is lines.
+/// Cost: two exact distance transforms.
+pub fn split_ink(ink: &Bitmap, radius: f32) -> (Bitmap, Bitmap) {
+    let (w, h) = (ink.width(), ink.height());
+    let r2 = radius * radius;
+    let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
+    let core = match feature_transform(&paper) {
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 > r2),
+        Err(_) => ink.clone(), // no paper at all: everything is solid
+    };
+    let grow2 = (radius + 1.0) * (radius + 1.0);
+    let solid = match feature_transform(&core) {
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 <= grow2),
+        Err(_) => Bitmap::new(w, h),
+    };
+    let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
+    (solid, lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dark_ring_and_a_bar_give_a_line_and_a_solid() {
+        // A thin dark ring (a line), anti-aliased, and a soft dark band about
+        // 12 px across, like a brow.
+        let img = GrayImage::from_fn(180, 100, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let ring = 1.0 - ((x - 50.0).hypot(y - 50.0) - 30.0).abs().clamp(0.0, 1.0);
+            let bar = (-(y - 50.0).powi(2) / (2.0 * 4.5 * 4.5)).exp()
+                * (30.0 - (x - 140.0).abs()).clamp(0.0, 1.0);
+            image::Luma([(210.0 - 170.0 * ring.max(bar)) as u8])
+        });
+        let face = Rect {
+            x: 0,
+            y: 0,
+            w: 180,
+            h: 100,
+        };
+        let layer = line_layer(&img, face, &LineParams::default());
+        assert_eq!(layer.unit, 1.0);
+        let ring: Vec<&InkLine> = layer
+            .lines
+            .iter()
+            .filter(|l| l.points.iter().all(|p| p[0] < 90.0))
+            .collect();
+        assert_eq!(ring.len(), 1, "one line for the ring");
+        assert!(ring[0].closed && ring[0].length > 150.0);
+        assert!(ring[0].strength.iter().all(|&s| s > 0.5));
+        let off = |p: &Point| ((p[0] - 50.0).hypot(p[1] - 50.0) - 30.0).abs();
+        assert!(ring[0].points.iter().all(|p| off(p) < 2.0));
+        assert!(
+            layer
+                .solids
+                .iter()
+                .any(|c| c.points.iter().all(|p| p[0] > 100.0)),
+            "the bar is solid"
+        );
+    }
+
+    #[test]
+    fn a_wide_face_is_analysed_smaller_and_mapped_back() {
+        let img = GrayImage::from_fn(400, 200, |x, _| {
+            image::Luma([if x < 200 { 60 } else { 200 }])
+        });
+        let face = Rect {
+            x: 0,
+            y: 0,
+            w: 640,
+            h: 200,
+        };
+        let layer = line_layer(&img, face, &LineParams::default());
+        assert!((layer.unit - 2.0).abs() < 1e-3);
+        assert!(!layer.lines.is_empty());
+        for l in &layer.lines {
+            assert!(
+                l.points.iter().all(|p| (p[0] - 197.0).abs() < 6.0),
+                "near the step"
+            );
+        }
+    }
+
+    #[test]
+    fn smoothing_keeps_constants_and_wraps() {
+        assert_eq!(smooth(&[2.0; 5], false, 2), vec![2.0; 5]);
+        let s = smooth(&[0.0, 0.0, 0.0, 3.0], true, 1);
+        assert_eq!(s, vec![1.0, 0.0, 1.0, 1.0]);
+    }
+}

@@ -1,0 +1,749 @@
+//! Coherent lines: the edge tangent flow (ETF) and the flow-based
+//! difference of Gaussians (FDoG) of Kang, Lee and Chui, "Coherent Line
+//! Drawing", NPAR 2007.
+//!
+//! The ETF is a field of unit tangents along the image's edges: the Sobel
+//! gradient turned by 90°, then smoothed by a filter that weighs each
+//! neighbour by how much stronger its edge is (`w_m`) and how well it is
+//! aligned (`w_d`), flipping neighbours that point the other way (`φ`).
+//! The FDoG then takes a 1-D difference of Gaussians *across* the flow at
+//! each pixel and averages that response *along* the flow's streamline, so
+//! a line is reinforced by its own continuation while noise, which has no
+//! coherent direction, averages away. The result is long, smooth, unbroken
+//! lines: the look of a pen drawing rather than of an edge map.
+//!
+//! No crate implements it, and it is the heart of the portrait's look, so
+//! it is written here, with the reference formulas and defaults
+//! (σc = 1, σs = 1.6 σc, ρ = 0.99, σm = 3, τ = 0.5, μ = 5, two ETF passes).
+//! Two details decide whether it works at all, and both follow Kang's
+//! released code: the DoG runs on 8-bit grey levels (the tanh threshold is
+//! not scale-free: on `0..=1` intensities nothing would pass it), and the
+//! streamline flips a tangent that would turn it back, since after
+//! refinement neighbouring tangents often point opposite ways.
+//!
+//! The ETF filter here is separable (a horizontal pass, then a vertical
+//! one, as in Kang's code) unless [`FlowParams::separable`] is off; the unit
+//! test `separable_flow_is_close_to_the_disc` measures how close the two
+//! are. Cost at 1024²: see `benches/analysis.rs`.
+
+use rayon::prelude::*;
+
+use super::edges::Gradient;
+use super::{Bitmap, GrayF};
+
+/// A field of unit edge tangents with the normalised gradient magnitude,
+/// one per pixel. A tangent is `(0, 0)` where the image is flat.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TangentFlow {
+    width: usize,
+    height: usize,
+    tx: Vec<f32>,
+    ty: Vec<f32>,
+    mag: Vec<f32>,
+}
+
+impl TangentFlow {
+    /// Width in pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The unit tangent at `(x, y)`, or `(0, 0)` where the image is flat.
+    /// Its sign is arbitrary: a tangent and its opposite are the same flow.
+    #[inline]
+    pub fn tangent(&self, x: usize, y: usize) -> [f32; 2] {
+        let i = y * self.width + x;
+        [self.tx[i], self.ty[i]]
+    }
+
+    /// The gradient magnitude at `(x, y)` divided by the image's largest,
+    /// `0..=1`.
+    #[inline]
+    pub fn magnitude(&self, x: usize, y: usize) -> f32 {
+        self.mag[y * self.width + x]
+    }
+}
+
+/// Settings of the edge tangent flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowParams {
+    /// Radius μ of the smoothing neighbourhood, pixels (reference 5).
+    pub radius: usize,
+    /// Number of refinement passes (reference 2–3).
+    pub iterations: usize,
+    /// A horizontal pass then a vertical one per iteration, instead of the
+    /// whole disc: `2(2μ + 1)` neighbours per pixel instead of about πμ².
+    pub separable: bool,
+}
+
+impl Default for FlowParams {
+    fn default() -> Self {
+        FlowParams {
+            radius: 5,
+            iterations: 2,
+            separable: true,
+        }
+    }
+}
+
+/// `tanh` for the `w_m` weight, whose argument is a difference of
+/// normalised magnitudes and so lies in `-1..=1`: an odd polynomial of
+/// degree 7 fitted there by least squares, within 10⁻⁴ of `tanh`, with no
+/// division, so the filter's inner loop vectorises.
+#[inline(always)]
+fn tanh_unit(x: f32) -> f32 {
+    let x2 = x * x;
+    x * (0.999_749_6 + x2 * (-0.329_458_1 + x2 * (0.116_770_5 - 0.025_551_2 * x2)))
+}
+
+/// The edge tangent flow of `img` (any intensity scale). Cost: the Sobel
+/// gradient plus `iterations × neighbours` multiply-adds per pixel, with
+/// `neighbours = 2(2μ + 1)` when separable (22 at μ = 5); three padded
+/// `f32` planes of scratch.
+pub fn tangent_flow(img: &GrayF, params: &FlowParams) -> TangentFlow {
+    let (w, h) = (img.width(), img.height());
+    let g = Gradient::sobel(img);
+    let n = w * h;
+    let (mut tx, mut ty, mut mag) = (vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]);
+    let mut max = 0.0f32;
+    for i in 0..n {
+        let (gx, gy) = (g.gx.as_slice()[i], g.gy.as_slice()[i]);
+        let m = (gx * gx + gy * gy).sqrt();
+        max = max.max(m);
+        mag[i] = m;
+        if m > 0.0 {
+            // The gradient turned by +90°: (gx, gy) → (−gy, gx).
+            tx[i] = -gy / m;
+            ty[i] = gx / m;
+        }
+    }
+    if max > 0.0 {
+        mag.iter_mut().for_each(|m| *m /= max);
+    }
+    let mut flow = TangentFlow {
+        width: w,
+        height: h,
+        tx,
+        ty,
+        mag,
+    };
+    let r = params.radius as isize;
+    if w == 0 || h == 0 || r == 0 {
+        return flow;
+    }
+    let offsets: Vec<Vec<(isize, isize)>> = if params.separable {
+        vec![
+            (-r..=r).map(|d| (d, 0)).collect(),
+            (-r..=r).map(|d| (0, d)).collect(),
+        ]
+    } else {
+        let disc = (-r..=r)
+            .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
+            .filter(|&(dx, dy)| dx * dx + dy * dy < r * r)
+            .collect();
+        vec![disc]
+    };
+    let mut pad = Padded::new(w, h, params.radius);
+    for _ in 0..params.iterations {
+        for offs in &offsets {
+            pad.load(&flow);
+            refine(&pad, offs, &mut flow);
+        }
+    }
+    flow
+}
+
+/// Pixels the ETF filter handles together: a fixed count, so its inner
+/// loop has a known length and vectorises.
+const BLOCK: usize = 32;
+
+/// The tangents and magnitudes with a frame of zeros `r` wide (and wider
+/// on the right, to a whole number of blocks), so the filter's neighbour
+/// lookups need no bounds tests; a zero tangent outside contributes
+/// nothing.
+struct Padded {
+    r: usize,
+    stride: usize,
+    tx: Vec<f32>,
+    ty: Vec<f32>,
+    mag: Vec<f32>,
+}
+
+impl Padded {
+    fn new(w: usize, h: usize, r: usize) -> Self {
+        let stride = w.div_ceil(BLOCK) * BLOCK + 2 * r;
+        let n = stride * (h + 2 * r);
+        Padded {
+            r,
+            stride,
+            tx: vec![0.0; n],
+            ty: vec![0.0; n],
+            mag: vec![0.0; n],
+        }
+    }
+
+    fn load(&mut self, f: &TangentFlow) {
+        let w = f.width;
+        for y in 0..f.height {
+            let at = (y + self.r) * self.stride + self.r;
+            let src = y * w..(y + 1) * w;
+            self.tx[at..at + w].copy_from_slice(&f.tx[src.clone()]);
+            self.ty[at..at + w].copy_from_slice(&f.ty[src.clone()]);
+            self.mag[at..at + w].copy_from_slice(&f.mag[src]);
+        }
+    }
+
+    /// The block of `BLOCK` values of each plane starting at index `at`.
+    #[inline(always)]
+    fn block(&self, at: usize) -> [&[f32; BLOCK]; 3] {
+        fn get(v: &[f32], at: usize) -> &[f32; BLOCK] {
+            v[at..at + BLOCK].try_into().expect("a block is BLOCK long")
+        }
+        [get(&self.tx, at), get(&self.ty, at), get(&self.mag, at)]
+    }
+}
+
+/// One pass of Kang's filter over the neighbours `offsets`:
+/// `t′(x) = normalise(Σ φ t(y) w_m w_d)` with `φ·w_d = t(x)·t(y)` and
+/// `w_m = ½(1 + tanh(ĝ(y) − ĝ(x)))` (the ½ cancels in the normalisation).
+/// A block of pixels at a time, one neighbour offset at a time over the
+/// whole block, so the inner loop runs over fixed-length arrays and
+/// vectorises; rows run in parallel.
+fn refine(pad: &Padded, offsets: &[(isize, isize)], out: &mut TangentFlow) {
+    let w = out.width;
+    let deltas: Vec<isize> = offsets
+        .iter()
+        .map(|&(dx, dy)| dy * pad.stride as isize + dx)
+        .collect();
+    let rows = out
+        .tx
+        .par_chunks_exact_mut(w)
+        .zip(out.ty.par_chunks_exact_mut(w));
+    rows.enumerate().for_each(|(y, (otx, oty))| {
+        let c = (y + pad.r) * pad.stride + pad.r;
+        for x0 in (0..w).step_by(BLOCK) {
+            let at = c + x0;
+            let [ctx, cty, cg] = pad.block(at);
+            let (mut sx, mut sy) = ([0.0f32; BLOCK], [0.0f32; BLOCK]);
+            for &d in &deltas {
+                let [utx, uty, ug] = pad.block((at as isize + d) as usize);
+                for i in 0..BLOCK {
+                    let wgt =
+                        (ctx[i] * utx[i] + cty[i] * uty[i]) * (1.0 + tanh_unit(ug[i] - cg[i]));
+                    sx[i] += wgt * utx[i];
+                    sy[i] += wgt * uty[i];
+                }
+            }
+            for i in 0..BLOCK.min(w - x0) {
+                let len = (sx[i] * sx[i] + sy[i] * sy[i]).sqrt();
+                // A zero tangent stays zero; a cancelled sum keeps its direction.
+                if len > 1e-12 {
+                    otx[x0 + i] = sx[i] / len;
+                    oty[x0 + i] = sy[i] / len;
+                }
+            }
+        }
+    });
+}
+
+/// Settings of the flow-based DoG; the defaults are the reference's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FdogParams {
+    /// σc, the centre Gaussian across the flow, pixels (σs = 1.6 σc).
+    pub sigma_c: f32,
+    /// σm, the Gaussian along the flow, pixels.
+    pub sigma_m: f32,
+    /// ρ, the weight of the surround Gaussian (noise sensitivity).
+    pub rho: f32,
+    /// τ, the threshold on `1 + tanh(H)`: smaller keeps fewer lines.
+    pub tau: f32,
+}
+
+impl Default for FdogParams {
+    fn default() -> Self {
+        FdogParams {
+            sigma_c: 1.0,
+            sigma_m: 3.0,
+            rho: 0.99,
+            tau: 0.5,
+        }
+    }
+}
+
+/// Samples of a Gaussian at integer offsets `-r..=r`, unnormalised.
+fn gaussian_taps(sigma: f32, r: usize) -> Vec<f32> {
+    let s = sigma.max(1e-3);
+    (-(r as isize)..=r as isize)
+        .map(|k| (-(k * k) as f32 / (2.0 * s * s)).exp())
+        .collect()
+}
+
+/// `v` rounded to the nearest integer (ties to even), for `v` in
+/// `[−0.5, 2²²)`: by adding 1.5·2²³, which leaves the integer in the
+/// mantissa. A saturating `as usize` costs a dozen instructions with
+/// branches, and the FDoG converts a position on every one of its ~30
+/// samples per pixel. Near an integer `x`, `round_index(x − 0.5)` may give
+/// `x` or `x − 1`; a bilinear sample is the same either way.
+#[inline(always)]
+fn round_index(v: f32) -> usize {
+    ((v + 12_582_912.0).to_bits() - 0x4B40_0000) as usize
+}
+
+/// A plane with one replicated column on the right and one row below, so
+/// a bilinear sample anywhere in `[0, w−1] × [0, h−1]` reads four pixels
+/// with no clamping.
+struct Plane {
+    w: usize,
+    h: usize,
+    stride: usize,
+    data: Vec<f32>,
+}
+
+impl Plane {
+    fn new(img: &GrayF) -> Self {
+        let (w, h) = (img.width(), img.height());
+        let stride = w + 1;
+        let mut data = Vec::with_capacity(stride * (h + 1));
+        for row in img.as_slice().chunks_exact(w.max(1)).take(h) {
+            data.extend_from_slice(row);
+            data.push(row[w - 1]);
+        }
+        let last = data.len() - stride;
+        data.extend_from_within(last..);
+        Plane { w, h, stride, data }
+    }
+
+    /// Bilinear sample at `(x, y)`, which must lie in `[0, w−1] × [0, h−1]`.
+    #[inline(always)]
+    fn sample(&self, x: f32, y: f32) -> f32 {
+        let (xi, yi) = (round_index(x - 0.5), round_index(y - 0.5));
+        let (fx, fy) = (x - xi as f32, y - yi as f32);
+        let i = yi * self.stride + xi;
+        let d = &self.data[i..i + self.stride + 2];
+        let top = d[0] + fx * (d[1] - d[0]);
+        let bot = d[self.stride] + fx * (d[self.stride + 1] - d[self.stride]);
+        top + fy * (bot - top)
+    }
+
+    /// Whether `(x, y)` lies in `[0, w−1] × [0, h−1]`.
+    #[inline(always)]
+    fn inside(&self, x: f32, y: f32) -> bool {
+        x >= 0.0 && y >= 0.0 && x <= (self.w - 1) as f32 && y <= (self.h - 1) as f32
+    }
+}
+
+/// The FDoG response `H_e` of `img` (intensities `0..=1`) along `flow`, in
+/// 8-bit grey-level units: negative on the dark side of an edge and along
+/// dark lines. A pixel is a line where `H_e < 0` and `1 + tanh(H_e) < τ`
+/// ([`fdog_lines`]); `−tanh(H_e)` is its strength ([`line_strength`]).
+///
+/// Cost: `2⌈3σs⌉ + 1` bilinear samples across the flow and up to
+/// `2⌈3σm⌉` streamline steps along it per pixel (11 and 18 at the
+/// defaults), two `f32` planes.
+pub fn flow_dog(img: &GrayF, flow: &TangentFlow, params: &FdogParams) -> GrayF {
+    let hg = dog_across(img, flow, params.sigma_c, params.rho);
+    integrate_along(&hg, flow, params.sigma_m)
+}
+
+/// Iterated FDoG: after each pass the lines found are pasted back onto the
+/// photo as black and the filter runs again with the same flow, which
+/// joins broken lines and darkens faint ones. `passes` = 1 is plain FDoG.
+pub fn flow_dog_iterated(
+    img: &GrayF,
+    flow: &TangentFlow,
+    params: &FdogParams,
+    passes: usize,
+) -> GrayF {
+    let mut he = flow_dog(img, flow, params);
+    for _ in 1..passes {
+        let ink = fdog_lines(&he, params.tau);
+        let pasted = GrayF::from_fn(img.width(), img.height(), |x, y| {
+            if ink.get(x, y) {
+                0.0
+            } else {
+                img.get(x, y)
+            }
+        });
+        he = flow_dog(&pasted, flow, params);
+    }
+    he
+}
+
+/// `H_g`: the 1-D DoG `G_σc − ρ G_σs` across the flow (along the gradient
+/// direction), on grey levels `0..=255`, each Gaussian normalised over the
+/// samples that fall inside the image.
+pub fn dog_across(img: &GrayF, flow: &TangentFlow, sigma_c: f32, rho: f32) -> GrayF {
+    let (w, h) = (img.width(), img.height());
+    let mut out = GrayF::new(w, h);
+    if w == 0 || h == 0 {
+        return out;
+    }
+    let sigma_s = 1.6 * sigma_c;
+    let t = (3.0 * sigma_s).ceil().max(1.0) as usize;
+    let (gc, gs) = (gaussian_taps(sigma_c, t), gaussian_taps(sigma_s, t));
+    let (sum_c, sum_s): (f32, f32) = (gc.iter().sum(), gs.iter().sum());
+    // Inside the image every sample counts: one combined kernel.
+    let k: Vec<f32> = gc
+        .iter()
+        .zip(&gs)
+        .map(|(&c, &s)| 255.0 * (c / sum_c - rho * s / sum_s))
+        .collect();
+    let plane = Plane::new(img);
+    let tf = t as f32;
+    let rows = out.as_mut_slice().par_chunks_exact_mut(w).enumerate();
+    rows.for_each(|(y, orow)| {
+        let (ftx, fty) = (&flow.tx[y * w..(y + 1) * w], &flow.ty[y * w..(y + 1) * w]);
+        for (x, o) in orow.iter_mut().enumerate() {
+            let (nx, ny) = (fty[x], -ftx[x]);
+            let (px, py) = (x as f32, y as f32);
+            let (x0, y0) = (px - tf * nx, py - tf * ny);
+            if plane.inside(x0, y0) && plane.inside(px + tf * nx, py + tf * ny) {
+                let mut acc = 0.0;
+                for (j, &kj) in k.iter().enumerate() {
+                    let s = j as f32;
+                    acc += kj * plane.sample(x0 + s * nx, y0 + s * ny);
+                }
+                *o = acc;
+            } else {
+                let (mut ac, mut wc, mut as_, mut ws) = (0.0, 0.0, 0.0, 0.0);
+                for j in 0..gc.len() {
+                    let s = j as f32 - tf;
+                    let (sx, sy) = (px + s * nx, py + s * ny);
+                    if !plane.inside(sx, sy) {
+                        continue;
+                    }
+                    let v = plane.sample(sx, sy);
+                    ac += gc[j] * v;
+                    wc += gc[j];
+                    as_ += gs[j] * v;
+                    ws += gs[j];
+                }
+                // The centre sample is always inside, so both sums are > 0.
+                *o = 255.0 * (ac / wc - rho * as_ / ws);
+            }
+        }
+    });
+    out
+}
+
+/// `H_e`: the Gaussian-weighted mean of `H_g` along the flow's streamline
+/// through each pixel, 1 px steps both ways up to `⌈3σm⌉`. At each step
+/// the tangent and `H_g` are read at the nearest pixel (as Kang's code
+/// does), the tangent flipped whenever it would turn the streamline back;
+/// a streamline stops at the border or at a zero tangent.
+pub fn integrate_along(hg: &GrayF, flow: &TangentFlow, sigma_m: f32) -> GrayF {
+    let (w, h) = (hg.width(), hg.height());
+    let mut out = GrayF::new(w, h);
+    if w == 0 || h == 0 {
+        return out;
+    }
+    let steps = (3.0 * sigma_m).ceil().max(0.0) as usize;
+    let g = gaussian_taps(sigma_m, steps);
+    let g = &g[steps + 1..]; // g[k - 1] for k = 1..=steps
+                             // What a step reads, side by side: one load, one bounds test.
+    let cells: Vec<[f32; 3]> = (0..w * h)
+        .map(|i| [flow.tx[i], flow.ty[i], hg.as_slice()[i]])
+        .collect();
+    let (wf, hf) = ((w - 1) as f32, (h - 1) as f32);
+    let rows = out.as_mut_slice().par_chunks_exact_mut(w).enumerate();
+    rows.for_each_init(
+        || vec![Lane::default(); w],
+        |lanes, (y, orow)| {
+            let row = &cells[y * w..(y + 1) * w];
+            let mut wsum = vec![1.0f32; w];
+            for (o, c) in orow.iter_mut().zip(row) {
+                *o = c[2];
+            }
+            for sign in [1.0f32, -1.0] {
+                for (x, (l, c)) in lanes.iter_mut().zip(row).enumerate() {
+                    *l = Lane {
+                        px: x as f32,
+                        py: y as f32,
+                        vx: sign * c[0],
+                        vy: sign * c[1],
+                        cx: c[0],
+                        cy: c[1],
+                        alive: c[0] != 0.0 || c[1] != 0.0,
+                    };
+                }
+                // Every streamline of the row takes its k-th step before any
+                // takes its next: a step waits on the load the one before
+                // picked, and the streamlines' chains overlap this way.
+                for &gk in g {
+                    for ((l, acc), ws) in lanes.iter_mut().zip(orow.iter_mut()).zip(&mut wsum) {
+                        if !l.alive {
+                            continue;
+                        }
+                        // Flip without a branch: which way it goes is a coin toss.
+                        let flip = 1.0f32.copysign(l.cx * l.vx + l.cy * l.vy);
+                        let (cx, cy) = (flip * l.cx, flip * l.cy);
+                        let (px, py) = (l.px + cx, l.py + cy);
+                        if !(px >= 0.0 && py >= 0.0 && px <= wf && py <= hf) {
+                            l.alive = false;
+                            continue;
+                        }
+                        let [nx, ny, hv] = cells[round_index(py) * w + round_index(px)];
+                        *acc += gk * hv;
+                        *ws += gk;
+                        *l = Lane {
+                            px,
+                            py,
+                            vx: cx,
+                            vy: cy,
+                            cx: nx,
+                            cy: ny,
+                            alive: nx != 0.0 || ny != 0.0,
+                        };
+                    }
+                }
+            }
+            for (o, ws) in orow.iter_mut().zip(&wsum) {
+                *o /= ws;
+            }
+        },
+    );
+    out
+}
+
+/// One streamline in flight: its position, its last step, the tangent it
+/// steps along next, and whether it is still going.
+#[derive(Clone, Copy, Default)]
+struct Lane {
+    px: f32,
+    py: f32,
+    vx: f32,
+    vy: f32,
+    cx: f32,
+    cy: f32,
+    alive: bool,
+}
+
+/// The line pixels of an FDoG response: `H_e < 0` and `1 + tanh(H_e) < τ`.
+/// Cost: one pass.
+pub fn fdog_lines(he: &GrayF, tau: f32) -> Bitmap {
+    Bitmap::from_fn(he.width(), he.height(), |x, y| {
+        let v = he.get(x, y);
+        v < 0.0 && 1.0 + v.tanh() < tau
+    })
+}
+
+/// Line pixels with hysteresis: the [`fdog_lines`] at `tau` (the seeds)
+/// and every pixel that passes the weaker `tau_low` and is 8-connected to
+/// a seed through such pixels, so a line that fades for a stretch is not
+/// cut, while weak response on its own (texture, noise) is not drawn.
+/// Cost: one pass plus a flood fill.
+pub fn hysteresis(he: &GrayF, tau: f32, tau_low: f32) -> Bitmap {
+    let (w, h) = (he.width(), he.height());
+    let weak = fdog_lines(he, tau_low);
+    let mut keep = Bitmap::new(w, h);
+    let mut stack: Vec<(usize, usize)> = fdog_lines(he, tau).ink_pixels().collect();
+    for &(x, y) in &stack {
+        keep.set(x, y, true);
+    }
+    while let Some((x, y)) = stack.pop() {
+        for (dx, dy) in Bitmap::NEIGHBOURS8 {
+            let (nx, ny) = (x as isize + dx, y as isize + dy);
+            if weak.get_or_paper(nx, ny) && !keep.get(nx as usize, ny as usize) {
+                keep.set(nx as usize, ny as usize, true);
+                stack.push((nx as usize, ny as usize));
+            }
+        }
+    }
+    keep
+}
+
+/// The response, grey levels, of a line of strength `tanh(1)` ≈ 0.76 (see
+/// [`line_strength`]): about the median of the lines of a portrait, whose
+/// responses run from a fraction of a grey level to a dozen.
+pub const STRENGTH_SCALE: f32 = 3.0;
+
+/// The strength of a line at a response `H_e`: `−tanh(H_e / 3)`, `0..=1` on
+/// the dark side (0 elsewhere). The threshold's `tanh(H_e)` saturates at a
+/// response of two grey levels; this spreads the lines of a portrait over
+/// the range, for their widths.
+#[inline]
+pub fn line_strength(he: f32) -> f32 {
+    (-(he / STRENGTH_SCALE).tanh()).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines_of(img: &GrayF) -> (GrayF, Bitmap) {
+        let flow = tangent_flow(img, &FlowParams::default());
+        let he = flow_dog(img, &flow, &FdogParams::default());
+        let ink = fdog_lines(&he, FdogParams::default().tau);
+        (he, ink)
+    }
+
+    fn disc(w: usize, h: usize, cx: f32, cy: f32, r: f32) -> GrayF {
+        GrayF::from_fn(w, h, |x, y| {
+            let d = (x as f32 + 0.5 - cx).hypot(y as f32 + 0.5 - cy);
+            // Anti-aliased: dark inside, light outside.
+            0.2 + 0.6 * (d - r + 0.5).clamp(0.0, 1.0)
+        })
+    }
+
+    #[test]
+    fn flow_of_a_disc_is_tangent_to_circles() {
+        let img = disc(80, 80, 40.0, 40.0, 25.0);
+        let flow = tangent_flow(&img, &FlowParams::default());
+        let mut worst = 0.0f32;
+        for y in 0..80 {
+            for x in 0..80 {
+                let (dx, dy) = (x as f32 + 0.5 - 40.0, y as f32 + 0.5 - 40.0);
+                let d = dx.hypot(dy);
+                if (d - 25.0).abs() > 3.0 {
+                    continue;
+                }
+                let [tx, ty] = flow.tangent(x, y);
+                // Tangent ⟂ radius: |cos| of the angle between them.
+                worst = worst.max((tx * dx + ty * dy).abs() / d);
+            }
+        }
+        assert!(worst < 0.2, "largest |cos(tangent, radius)| {worst}");
+    }
+
+    #[test]
+    fn a_drawn_disc_gives_one_closed_line_on_its_edge() {
+        let img = disc(96, 96, 48.0, 48.0, 30.0);
+        let (_, ink) = lines_of(&img);
+        let skeleton = crate::raster::thin::thin(&ink);
+        let tracks = crate::lines::track::track(&skeleton);
+        assert_eq!(tracks.lines.len(), 1, "{} lines", tracks.lines.len());
+        assert!(tracks.lines[0].closed);
+        assert!(tracks.dots.is_empty());
+        for &(x, y) in &tracks.lines[0].points {
+            let d = (x as f32 + 0.5 - 48.0).hypot(y as f32 + 0.5 - 48.0);
+            // The dark side of the edge: just inside the rim.
+            assert!((26.0..=31.0).contains(&d), "point at radius {d}");
+        }
+    }
+
+    #[test]
+    fn a_step_edge_gives_one_straight_line() {
+        let img = GrayF::from_fn(64, 48, |x, _| if x < 30 { 0.25 } else { 0.75 });
+        let (_, ink) = lines_of(&img);
+        let skeleton = crate::raster::thin::thin(&ink);
+        let tracks = crate::lines::track::track(&skeleton);
+        assert_eq!(tracks.lines.len(), 1);
+        let xs: Vec<u32> = tracks.lines[0].points.iter().map(|p| p.0).collect();
+        assert!(xs.iter().all(|&x| (27..30).contains(&x)), "{xs:?}");
+        assert!(tracks.lines[0].points.len() >= 40, "spans the image");
+    }
+
+    #[test]
+    fn white_noise_gives_almost_no_lines() {
+        let mut s = 12345u64;
+        let img = GrayF::from_fn(128, 128, |_, _| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            0.5 + 0.08 * (((s >> 33) as f32 / (1u64 << 31) as f32) - 0.5)
+        });
+        let (_, ink) = lines_of(&img);
+        let frac = ink.count_ink() as f32 / (128.0 * 128.0);
+        assert!(frac < 0.01, "ink fraction {frac}");
+    }
+
+    #[test]
+    fn separable_flow_is_close_to_the_disc() {
+        // A photo-like test image: two discs and a soft diagonal ramp.
+        let a = disc(96, 96, 40.0, 44.0, 22.0);
+        let img = GrayF::from_fn(96, 96, |x, y| {
+            let b = if (x as f32 - 70.0).hypot(y as f32 - 20.0) < 12.0 {
+                -0.3
+            } else {
+                0.0
+            };
+            a.get(x, y) + b + 0.002 * (x + y) as f32
+        });
+        let sep = tangent_flow(&img, &FlowParams::default());
+        let full = tangent_flow(
+            &img,
+            &FlowParams {
+                separable: false,
+                ..FlowParams::default()
+            },
+        );
+        // The lines each draws lie within a pixel of the other's, both ways
+        // (on the six samples: 0.967–0.998, `examples/zz_flow`).
+        let p = FdogParams::default();
+        let a = fdog_lines(&flow_dog(&img, &sep, &p), p.tau);
+        let b = fdog_lines(&flow_dog(&img, &full, &p), p.tau);
+        let near = |m: &Bitmap, x: usize, y: usize| {
+            (-1..=1).any(|dy| (-1..=1).any(|dx| m.get_or_paper(x as isize + dx, y as isize + dy)))
+        };
+        for (p, q) in [(&a, &b), (&b, &a)] {
+            let ink: Vec<_> = p.ink_pixels().collect();
+            let close = ink.iter().filter(|&&(x, y)| near(q, x, y)).count();
+            let frac = close as f32 / ink.len() as f32;
+            assert!(ink.len() > 200 && frac > 0.97, "{frac} of {}", ink.len());
+        }
+    }
+
+    #[test]
+    fn dark_lines_are_stronger_than_faint_ones() {
+        let img = GrayF::from_fn(80, 40, |x, _| match x {
+            20..=21 => 0.1,
+            60..=61 => 0.6,
+            _ => 0.7,
+        });
+        let (he, ink) = lines_of(&img);
+        let (dark, faint) = (line_strength(he.get(20, 20)), line_strength(he.get(60, 20)));
+        assert!(ink.get(20, 20) && ink.get(60, 20));
+        assert!(dark > faint, "{dark} vs {faint}");
+    }
+
+    #[test]
+    fn hysteresis_extends_lines_but_not_weak_texture() {
+        // A line that fades out along its length, and a lone faint mark.
+        let img = GrayF::from_fn(120, 60, |x, y| {
+            let line = (19..=20).contains(&y) && x >= 10;
+            let depth = if x < 60 {
+                0.5
+            } else {
+                0.5 * (110.0 - x as f32).max(0.0) / 50.0
+            };
+            let mark = (44..=45).contains(&y) && (40..60).contains(&x);
+            let v = 0.8 - if line { depth } else { 0.0 } - if mark { 0.03 } else { 0.0 };
+            v
+        });
+        let flow = tangent_flow(&img, &FlowParams::default());
+        let he = flow_dog(&img, &flow, &FdogParams::default());
+        let (seeds, grown) = (fdog_lines(&he, 0.5), hysteresis(&he, 0.5, 0.9));
+        let reach = |b: &Bitmap| (0..120).rev().find(|&x| b.get(x, 20)).unwrap_or(0);
+        assert!(
+            reach(&grown) > reach(&seeds),
+            "{} vs {}",
+            reach(&grown),
+            reach(&seeds)
+        );
+        assert!(grown
+            .as_slice()
+            .iter()
+            .zip(seeds.as_slice())
+            .all(|(&g, &s)| g || !s));
+        assert!(
+            (40..60).all(|x| !grown.get(x, 44) && !grown.get(x, 45)),
+            "no lone mark"
+        );
+    }
+
+    #[test]
+    fn degenerate_images_do_not_panic() {
+        for (w, h) in [(0, 0), (1, 1), (1, 7), (7, 1), (2, 2)] {
+            let img = GrayF::from_fn(w, h, |x, y| ((x + y) % 2) as f32);
+            let (he, ink) = lines_of(&img);
+            assert_eq!((he.width(), ink.height()), (w, h));
+        }
+        let flat = GrayF::from_fn(16, 16, |_, _| 0.5);
+        assert_eq!(lines_of(&flat).1.count_ink(), 0);
+    }
+}
