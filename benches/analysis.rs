@@ -2,6 +2,10 @@
 //! comparison with the peers (`shared/peers/bench_peers.py IMAGE --size
 //! 1024`, which resizes the same way and times OpenCV and scikit-image on
 //! the same steps). Report ratios from one run of both, never absolute times.
+//!
+//! The coherent-lines steps (ETF, FDoG) are timed on one core, in a rayon
+//! pool of one thread, as the peers run; the whole analysis uses every
+//! core, as the program does.
 
 use std::hint::black_box;
 
@@ -11,6 +15,7 @@ use image::imageops::{resize, FilterType};
 use linemorph::face::{detect_face, layout_from_face, refine_eyes};
 use linemorph::portrait::{analyze, AnalysisOptions};
 use linemorph::raster::edges::{canny, log_edges, EdgeParams};
+use linemorph::raster::flow::{flow_dog, tangent_flow, FdogParams, FlowParams};
 use linemorph::raster::luma::luma;
 use linemorph::raster::otsu::{histogram, otsu_threshold, two_tone};
 use linemorph::raster::thin::thin;
@@ -49,6 +54,26 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("log zero crossings", |b| {
         b.iter(|| log_edges(black_box(&g), 2.0, p.log_slope))
+    });
+    let one_core = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool of one thread");
+    let flow = tangent_flow(&g, &FlowParams::default());
+    let fdog = FdogParams::default();
+    group.bench_function("etf + fdog (one core)", |b| {
+        b.iter(|| {
+            one_core.install(|| {
+                let flow = tangent_flow(black_box(&g), &FlowParams::default());
+                flow_dog(&g, &flow, &fdog)
+            })
+        })
+    });
+    group.bench_function("etf (one core)", |b| {
+        b.iter(|| one_core.install(|| tangent_flow(black_box(&g), &FlowParams::default())))
+    });
+    group.bench_function("fdog given the etf (one core)", |b| {
+        b.iter(|| one_core.install(|| flow_dog(black_box(&g), &flow, &fdog)))
     });
     group.bench_function("thin [canny]", |b| b.iter(|| thin(black_box(&canny_edges))));
     group.bench_function("thin [otsu_fg]", |b| b.iter(|| thin(black_box(&ink))));

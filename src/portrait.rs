@@ -19,13 +19,14 @@ use crate::lines::{Dot, FeatureLine, FlRec, LevelOfDetail};
 use crate::raster::blobs::{dark_blobs, BlobParams};
 use crate::raster::boundary::near_boundary;
 use crate::raster::dt::feature_transform;
-use crate::raster::edges::{detect, EdgeOperator, EdgeParams};
+use crate::raster::edges::{detect, gaussian_blur, EdgeOperator, EdgeParams};
 use crate::raster::flow::FdogParams;
 use crate::raster::otsu::{histogram, otsu_threshold, two_tone};
-use crate::raster::resize::enlarge;
+use crate::raster::resize::{enlarge, shrink};
 use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
+use crate::render::hatch::Tone;
 use crate::render::styling::style_scene;
 use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
 use crate::style::{BaseMode, Dots, Style};
@@ -64,6 +65,8 @@ pub struct AnalysisOptions {
     pub lines: Option<LineParams>,
     /// Whether freckles are sought (see [`freckles`]).
     pub freckles: bool,
+    /// Whether the photo's tone is kept, for hatching (see [`tone`]).
+    pub tone: bool,
 }
 
 impl Default for AnalysisOptions {
@@ -76,6 +79,7 @@ impl Default for AnalysisOptions {
             threshold: ThresholdSource::Face,
             lines: Some(LineParams::default()),
             freckles: true,
+            tone: false,
         }
     }
 }
@@ -86,6 +90,7 @@ impl AnalysisOptions {
     pub fn for_style(mut self, style: &Style) -> Self {
         self.lines = style.lines.draw.then(|| line_params(style));
         self.freckles = style.detail.dots == Dots::Freckles;
+        self.tone = style.hatch.draw;
         self
     }
 }
@@ -104,6 +109,8 @@ pub struct Analysis {
     /// The freckles found on the face, when asked for (each assigned to the
     /// window it lies in, or the nearest).
     pub freckles: Vec<Dot>,
+    /// The photo's tone, when asked for.
+    pub tone: Option<Tone>,
 }
 
 /// The threshold for `luma` by the chosen source.
@@ -182,6 +189,30 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
         flrec,
         lines,
         freckles,
+        tone: opts.tone.then(|| tone(luma, layout.face.w as f32)),
+    }
+}
+
+/// How wide the face is, at most, in the cells of the tone map: its
+/// shading needs no finer grid.
+const TONE_FACE_CELLS: f32 = 160.0;
+
+/// The photo's tone for hatching: its luma blurred at 1.5 % of the face
+/// width (the scale of the face's shading, not of its pores), on a grid
+/// where the face is at most [`TONE_FACE_CELLS`] cells wide. Cost: an area
+/// reduction and a blur, O(photo pixels).
+pub fn tone(luma: &GrayImage, face_width: f32) -> Tone {
+    let (w, h) = luma.dimensions();
+    let unit = (face_width / TONE_FACE_CELLS).max(1.0);
+    let (tw, th) = (
+        ((w as f32 / unit).round() as usize).max(1),
+        ((h as f32 / unit).round() as usize).max(1),
+    );
+    let small = shrink(&GrayF::from_luma(luma), tw, th);
+    let unit = w as f32 / tw as f32;
+    Tone {
+        map: gaussian_blur(&small, 0.015 * face_width / unit),
+        unit,
     }
 }
 
@@ -492,6 +523,9 @@ pub fn portrait_scene(
         &fit_params(style),
         style.base.mode == BaseMode::Outline,
     );
+    if style.hatch.draw {
+        scene.tone = analysis.tone.clone();
+    }
     if let Some(layer) = layer {
         add_line_layer(
             &mut scene,

@@ -12,6 +12,7 @@ use crate::lines::FlRec;
 use crate::raster::dt::feature_transform;
 use crate::raster::thin::thin;
 use crate::raster::Bitmap;
+use crate::render::hatch::Tone;
 
 /// One detail stroke: a tracked line fitted with cubic Béziers.
 #[derive(Clone, Debug, PartialEq)]
@@ -84,6 +85,8 @@ pub struct Scene {
     /// The line layer's solid areas (brows, lash lines, dark hair), filled
     /// even-odd in the line colour.
     pub solids: Vec<Region>,
+    /// The photo's tone, for a style that hatches it.
+    pub tone: Option<Tone>,
 }
 
 /// Fits every line of `rec` (already filtered by level of detail) into a
@@ -140,6 +143,7 @@ pub fn build_scene(
         strokes,
         dots,
         solids: Vec::new(),
+        tone: None,
     }
 }
 
@@ -306,6 +310,7 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
         strokes,
         dots,
         solids: fitted_regions(&solid, min_area, params, open_at_border),
+        tone: None,
     }
 }
 

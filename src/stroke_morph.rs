@@ -310,8 +310,12 @@ pub fn morph_scenes(
         strokes: vec![],
         dots: vec![],
         solids: vec![],
+        tone: a.tone.clone(),
     };
-    let mut end = start.clone();
+    let mut end = Scene {
+        tone: b.tone.clone(),
+        ..start.clone()
+    };
     // Pass 0 moves A's curves onto B; pass 1 brings B's curves from A.
     let mut from_a = Counts::default();
     for (pass, (src, ft)) in [(a, &ft_b), (b, &ft_a)].into_iter().enumerate() {
@@ -488,5 +492,6 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             })
             .collect(),
         solids: a.solids.clone(),
+        tone: a.tone.clone(),
     }
 }

@@ -208,6 +208,13 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Si
             Side::All => v.to_vec(),
         }
     }
+    // The tones go with the solids: each portrait's hatching stays where it
+    // is and cross-fades with its solid areas.
+    let tone = match solids {
+        Side::A => pair.start.tone.clone(),
+        Side::B => pair.end.tone.clone(),
+        Side::None | Side::All => None,
+    };
     let pick = |s: &Scene| Scene {
         width: s.width,
         height: s.height,
@@ -215,6 +222,7 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Si
         regions: keep(&s.regions, n.regions, regions),
         dots: keep(&s.dots, n.dots, dots),
         solids: keep(&s.solids, n.solids, solids),
+        tone: tone.clone(),
     };
     let count = |side: Side, n: usize| {
         if side == Side::B || side == Side::None {
@@ -264,7 +272,11 @@ fn parts(
     // A part with nothing in it draws nothing: leave it out.
     out.retain(|(p, _)| {
         let s = &p.start;
-        !(s.strokes.is_empty() && s.regions.is_empty() && s.dots.is_empty() && s.solids.is_empty())
+        !(s.strokes.is_empty()
+            && s.regions.is_empty()
+            && s.dots.is_empty()
+            && s.solids.is_empty()
+            && s.tone.is_none())
     });
     if out.is_empty() {
         out.push((pair.clone(), Option::None));

@@ -29,6 +29,7 @@ use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
     fdog_lines, flow_dog, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
 };
+use crate::raster::resize::shrink;
 use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 
@@ -134,12 +135,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
     let work = if (ww, wh) == (w, h) {
         GrayF::from_luma(luma)
     } else {
-        GrayF::from_luma(&image::imageops::resize(
-            luma,
-            ww,
-            wh,
-            image::imageops::FilterType::Triangle,
-        ))
+        shrink(&GrayF::from_luma(luma), ww as usize, wh as usize)
     };
     // The size actually used on each axis, after rounding.
     let unit = w as f32 / ww as f32;
@@ -365,11 +361,7 @@ fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
 fn coarse_lines(work: &GrayF, params: &LineParams) -> Vec<(usize, usize, f32)> {
     let (w, h) = (work.width(), work.height());
     let (cw, ch) = (w.div_ceil(2), h.div_ceil(2));
-    // A 2×2 box average: the half-size image with no aliasing to speak of.
-    let small = GrayF::from_fn(cw, ch, |x, y| {
-        let p = |dx: usize, dy: usize| work.get((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1));
-        0.25 * (p(0, 0) + p(1, 0) + p(0, 1) + p(1, 1))
-    });
+    let small = shrink(work, cw, ch);
     let flow = tangent_flow(&small, &params.flow);
     let he = flow_dog(&small, &flow, &params.fdog);
     let lines = hysteresis(&he, params.fdog.tau, params.tau_low.max(params.fdog.tau));

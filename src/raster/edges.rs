@@ -612,21 +612,26 @@ pub enum EdgeOperator {
     /// Union of [`log_edges`] and [`canny`]: LoG adds the faint fine lines,
     /// Canny the clean long contours.
     LogCanny,
+    /// The coherent lines of the flow-based difference of Gaussians
+    /// ([`super::flow`], reference settings): lines, not edges, so a dark
+    /// crease is one line rather than its two sides.
+    Fdog,
 }
 
 impl EdgeOperator {
     /// Every operator, in a stable order.
-    pub const ALL: [EdgeOperator; 6] = [
+    pub const ALL: [EdgeOperator; 7] = [
         EdgeOperator::Sobel,
         EdgeOperator::Prewitt,
         EdgeOperator::Roberts,
         EdgeOperator::Log,
         EdgeOperator::Canny,
         EdgeOperator::LogCanny,
+        EdgeOperator::Fdog,
     ];
 
-    /// The lowercase name: "sobel", "prewitt", "roberts", "log", "canny" or
-    /// "log+canny".
+    /// The lowercase name: "sobel", "prewitt", "roberts", "log", "canny",
+    /// "log+canny" or "fdog".
     pub fn name(&self) -> &'static str {
         match self {
             EdgeOperator::Sobel => "sobel",
@@ -635,6 +640,7 @@ impl EdgeOperator {
             EdgeOperator::Log => "log",
             EdgeOperator::Canny => "canny",
             EdgeOperator::LogCanny => "log+canny",
+            EdgeOperator::Fdog => "fdog",
         }
     }
 
@@ -689,7 +695,9 @@ impl Default for EdgeParams {
 }
 
 /// Runs operator `op` on `img` with `params`; the map has the size of
-/// `img`. Cost: that of the operator ([`EdgeOperator::LogCanny`] runs both).
+/// `img`. Cost: that of the operator ([`EdgeOperator::LogCanny`] runs both;
+/// [`EdgeOperator::Fdog`] the flow and FDoG, about 100 multiply-adds and
+/// 30 samples per pixel).
 pub fn detect(img: &GrayF, op: EdgeOperator, params: &EdgeParams) -> Bitmap {
     match op {
         EdgeOperator::Sobel => sobel(img, params.gradient_threshold),
@@ -706,6 +714,12 @@ pub fn detect(img: &GrayF, op: EdgeOperator, params: &EdgeParams) -> Bitmap {
                 params.canny_high,
             ));
             e
+        }
+        EdgeOperator::Fdog => {
+            use super::flow::{fdog_lines, flow_dog, tangent_flow, FdogParams, FlowParams};
+            let p = FdogParams::default();
+            let flow = tangent_flow(img, &FlowParams::default());
+            fdog_lines(&flow_dog(img, &flow, &p), p.tau)
         }
     }
 }

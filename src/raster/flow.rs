@@ -523,13 +523,19 @@ struct Lane {
     alive: bool,
 }
 
-/// The line pixels of an FDoG response: `H_e < 0` and `1 + tanh(H_e) < τ`.
-/// Cost: one pass.
+/// The line pixels of an FDoG response: `H_e < 0` and `1 + tanh(H_e) < τ`,
+/// tested as `H_e < atanh(τ − 1)` (`tanh` is increasing), so no `tanh` per
+/// pixel. Cost: one pass.
 pub fn fdog_lines(he: &GrayF, tau: f32) -> Bitmap {
-    Bitmap::from_fn(he.width(), he.height(), |x, y| {
-        let v = he.get(x, y);
-        v < 0.0 && 1.0 + v.tanh() < tau
-    })
+    let limit = if tau >= 1.0 {
+        0.0
+    } else if tau <= 0.0 {
+        f32::NEG_INFINITY
+    } else {
+        (tau - 1.0).atanh().min(0.0)
+    };
+    let bits = he.as_slice().iter().map(|&v| v < limit).collect();
+    Bitmap::from_vec(he.width(), he.height(), bits).expect("one bit per pixel")
 }
 
 /// Line pixels with hysteresis: the [`fdog_lines`] at `tau` (the seeds)
@@ -712,8 +718,7 @@ mod tests {
                 0.5 * (110.0 - x as f32).max(0.0) / 50.0
             };
             let mark = (44..=45).contains(&y) && (40..60).contains(&x);
-            let v = 0.8 - if line { depth } else { 0.0 } - if mark { 0.03 } else { 0.0 };
-            v
+            0.8 - if line { depth } else { 0.0 } - if mark { 0.03 } else { 0.0 }
         });
         let flow = tangent_flow(&img, &FlowParams::default());
         let he = flow_dog(&img, &flow, &FdogParams::default());
@@ -734,6 +739,18 @@ mod tests {
             (40..60).all(|x| !grown.get(x, 44) && !grown.get(x, 45)),
             "no lone mark"
         );
+    }
+
+    #[test]
+    fn the_threshold_is_the_reference_formula() {
+        let he = GrayF::from_fn(200, 1, |x, _| (x as f32 - 150.0) / 20.0);
+        for tau in [0.0f32, 0.01, 0.3, 0.5, 0.85, 0.99, 1.0] {
+            let lines = fdog_lines(&he, tau);
+            for x in 0..200 {
+                let v = he.get(x, 0);
+                assert_eq!(lines.get(x, 0), v < 0.0 && 1.0 + v.tanh() < tau, "τ {tau}, H {v}");
+            }
+        }
     }
 
     #[test]

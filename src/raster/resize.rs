@@ -1,5 +1,7 @@
-//! Bicubic enlargement of grey images, used to magnify the small facial
-//! windows before edge detection so that thin lines span several pixels.
+//! Resizing grey images: bicubic enlargement, used to magnify the small
+//! facial windows before edge detection so that thin lines span several
+//! pixels, and area-average reduction, used to analyse a large face at a
+//! working size.
 
 use super::GrayF;
 
@@ -130,9 +132,80 @@ pub fn enlarge(img: &GrayF, factor: f32) -> GrayF {
     out
 }
 
+/// `img` reduced to `ow × oh` by area averaging: each output pixel is the
+/// mean of the input area it covers, pixels partly covered counting by the
+/// fraction covered (so nothing aliases, and a constant stays constant).
+/// Meant for reducing; an output side not smaller than the input's is
+/// resampled the same way, which for enlarging is nearest-neighbour-like.
+///
+/// Cost: separable, about `w/ow + 1` multiply-adds per pixel per pass, one
+/// intermediate image of `ow × h` floats.
+pub fn shrink(img: &GrayF, ow: usize, oh: usize) -> GrayF {
+    let (w, h) = (img.width(), img.height());
+    if w == 0 || h == 0 || ow == 0 || oh == 0 {
+        return GrayF::new(ow, oh);
+    }
+    let xs = area_taps(w, ow);
+    let ys = area_taps(h, oh);
+    let mut tmp = vec![0.0f32; ow * h];
+    for (row_in, row_out) in img.as_slice().chunks_exact(w).zip(tmp.chunks_exact_mut(ow)) {
+        for (o, (first, weights)) in row_out.iter_mut().zip(&xs) {
+            *o = weights
+                .iter()
+                .zip(&row_in[*first..])
+                .map(|(wt, v)| wt * v)
+                .sum();
+        }
+    }
+    let mut out = GrayF::new(ow, oh);
+    for (row_out, (first, weights)) in out.as_mut_slice().chunks_exact_mut(ow).zip(&ys) {
+        for (k, &wt) in weights.iter().enumerate() {
+            let src = &tmp[(first + k) * ow..][..ow];
+            for (o, &v) in row_out.iter_mut().zip(src) {
+                *o += wt * v;
+            }
+        }
+    }
+    out
+}
+
+/// For each of `dst` output pixels of one axis, the first input pixel it
+/// covers and the weights (summing to 1) of the input pixels it covers.
+fn area_taps(src: usize, dst: usize) -> Vec<(usize, Vec<f32>)> {
+    let step = src as f64 / dst as f64;
+    (0..dst)
+        .map(|i| {
+            let (a, b) = (i as f64 * step, ((i + 1) as f64 * step).min(src as f64));
+            let first = (a.floor() as usize).min(src - 1);
+            let last = ((b.ceil() as usize).max(first + 1)).min(src);
+            let weights: Vec<f32> = (first..last)
+                .map(|j| {
+                    let overlap = (b.min(j as f64 + 1.0) - a.max(j as f64)).max(0.0);
+                    (overlap / (b - a).max(1e-12)) as f32
+                })
+                .collect();
+            (first, weights)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shrink_averages_areas() {
+        let img = GrayF::from_fn(6, 4, |x, y| (x + 10 * y) as f32);
+        let half = shrink(&img, 3, 2);
+        assert_eq!((half.width(), half.height()), (3, 2));
+        // The 2×2 block at (0, 0): 0, 1, 10, 11.
+        assert!((half.get(0, 0) - 5.5).abs() < 1e-5);
+        assert!((half.get(2, 1) - (24.0 + 25.0 + 34.0 + 35.0) / 4.0).abs() < 1e-4);
+        let flat = GrayF::from_fn(7, 5, |_, _| 0.3);
+        let s = shrink(&flat, 3, 2);
+        assert!(s.as_slice().iter().all(|&v| (v - 0.3).abs() < 1e-6));
+        assert_eq!(shrink(&flat, 0, 2).width(), 0);
+    }
 
     #[test]
     fn sizes() {

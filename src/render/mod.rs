@@ -8,6 +8,7 @@
 pub mod drawing;
 pub mod font;
 pub mod gif;
+pub mod hatch;
 pub mod html;
 pub mod overlay;
 pub mod paint;

@@ -11,6 +11,7 @@ use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPat
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
 use crate::scene::{Region, Scene, Stroke};
+use super::hatch::{hatch, HatchParams};
 use crate::style::{BaseMode, Cap, Color, Dots, Join, Lines, Style};
 
 fn rgb(c: Color) -> [u8; 3] {
@@ -512,6 +513,58 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
     })
 }
 
+/// The hatching of the scene's tone as the style asks, full ink: with a
+/// `taper`, one filled outline per hatch line narrowing over `taper` pixels
+/// at both ends; without, the centre lines stroked with round ends (a
+/// quarter of the path data); `None` when the style does not hatch or the
+/// scene has no tone.
+fn hatch_layer(scene: &Scene, style: &Style) -> Option<Layer> {
+    let h = &style.hatch;
+    let tone = scene.tone.as_ref().filter(|_| h.draw)?;
+    let params = HatchParams {
+        levels: h.levels.as_slice().to_vec(),
+        angles: h.angles.as_slice().to_vec(),
+        spacing: h.spacing,
+        overshoot: h.overshoot,
+        wobble: h.wobble,
+        gamma: h.gamma,
+        min_length: 2.0 * h.width,
+    };
+    let runs = hatch(tone, scene.width, scene.height, &params);
+    let (paths, paint) = if h.taper > 0.0 {
+        let paths = runs
+            .iter()
+            .filter_map(|run| {
+                let taper = (h.taper / run.length.max(1e-3)).min(0.5);
+                tapered_outline(&run.cubics, |_, _| h.width, taper, [true; 2])
+            })
+            .collect();
+        (paths, Paint::Fill { even_odd: false })
+    } else {
+        let paths = runs
+            .iter()
+            .filter_map(|run| SubPath::from_cubics(&run.cubics, false))
+            .collect();
+        let paint = Paint::Stroke {
+            width: h.width,
+            cap: LineCap::Round,
+            join: LineJoin::Round,
+        };
+        (paths, paint)
+    };
+    Some(Layer {
+        id: "hatch".into(),
+        items: vec![Item {
+            paths,
+            paint,
+            color: rgb(h.color),
+            opacity: 1.0,
+            window: None,
+            length: None,
+        }],
+    })
+}
+
 /// Applies a style to a scene. Deterministic: the jitter's sequence depends
 /// only on the style's seed and the scene. Cost: linear in the scene's
 /// segments, plus hatching (linear in hatch lines × region edges crossed).
@@ -567,7 +620,15 @@ pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
                 });
             }
         }
-        if window.is_none() && items.is_empty() {
+        if window.is_none() {
+            // The outlines first, then the hatching, as an artist works.
+            if !items.is_empty() {
+                layers.push(Layer {
+                    id: "lines".into(),
+                    items,
+                });
+            }
+            layers.extend(hatch_layer(scene, style));
             continue;
         }
         layers.push(Layer {

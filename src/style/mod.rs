@@ -31,8 +31,8 @@ mod tests;
 
 pub use parse::{parse_style, MAX_EXTENDS_DEPTH, MAX_STYLE_BYTES};
 pub use schema::{
-    Base, BaseMode, Cap, Color, ColorError, Detail, Dots, FitStyle, Join, Lines, MinLength, Paper,
-    Style, WINDOW_NAMES,
+    Base, BaseMode, Cap, Color, ColorError, Detail, Dots, FitStyle, Hatch, Join, Lines, MinLength,
+    NumList, Paper, Style, WINDOW_NAMES,
 };
 pub use validate::{StyleError, StyleErrors};
 

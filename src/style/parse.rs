@@ -9,6 +9,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::schema::{
+    NumList,
     Color, Kind, MinLength, Spec, Style, Val, MIN_LENGTH_MAX, SPECS, TABLES, TOP_KEYS, WINDOW_NAMES,
 };
 use super::validate::{
@@ -170,7 +171,7 @@ fn walk_root(root: &DeTable<'_>, layer: &mut Layer, errors: &mut Vec<RawError>) 
                             if what == "table" {
                                 TABLES.join(", ")
                             } else {
-                                "name, extends, [paper], [base], [lines], [detail], [fit]"
+                                "name, extends, [paper], [base], [lines], [hatch], [detail], [fit]"
                                     .to_owned()
                             }
                         ),
@@ -303,6 +304,49 @@ fn parse_value(spec: &Spec, value: &Spanned<DeValue<'_>>) -> Result<Val, Vec<Raw
             }
         }
         Kind::MinLen => parse_min_length(value),
+        Kind::List { min, max, unit } => parse_list(value, key, *min, *max, unit),
+    }
+}
+
+fn parse_list(
+    value: &Spanned<DeValue<'_>>,
+    key: &str,
+    min: f32,
+    max: f32,
+    unit: &str,
+) -> Result<Val, Vec<RawError>> {
+    let range = describe_range(min, max, unit);
+    let expected = format!("a list of 1 to {} numbers {range}", NumList::MAX);
+    let DeValue::Array(items) = value.get_ref() else {
+        return Err(vec![type_error(value.span(), key, &expected, value.get_ref())]);
+    };
+    if items.is_empty() || items.len() > NumList::MAX {
+        return Err(vec![RawError::new(
+            value.span(),
+            format!("`{key}` must be {expected}, found {} numbers", items.len()),
+        )]);
+    }
+    let mut out = Vec::with_capacity(items.len());
+    let mut errors = Vec::new();
+    for item in items.iter() {
+        match number(item.get_ref()) {
+            Some(Ok(x)) => match check_range(x, min, max, key, &range) {
+                Ok(x) => out.push(x),
+                Err(m) => errors.push(RawError::new(item.span(), m)),
+            },
+            Some(Err(m)) => errors.push(RawError::new(item.span(), m)),
+            None => errors.push(type_error(
+                item.span(),
+                key,
+                &format!("a list of numbers {range}"),
+                item.get_ref(),
+            )),
+        }
+    }
+    if errors.is_empty() {
+        Ok(Val::List(NumList::new(&out)))
+    } else {
+        Err(errors)
     }
 }
 

@@ -212,6 +212,8 @@ pub struct Style {
     pub base: Base,
     /// How the line layer (coherent lines of the whole photo) is drawn.
     pub lines: Lines,
+    /// How tone is hatched (pen and ink).
+    pub hatch: Hatch,
     /// How the detail strokes (tracked feature lines) are drawn.
     pub detail: Detail,
     /// How pixel chains are fitted with Bézier curves.
@@ -288,6 +290,71 @@ pub struct Lines {
     /// FDoG passes, 1..=4: each further pass pastes the lines onto the
     /// photo and filters again, joining broken lines. Default 2.
     pub passes: u32,
+}
+
+/// A short list of numbers, as a style key's value (`[0.85, 0.65]`): at
+/// most [`NumList::MAX`], stored inline so styles stay plain, copyable data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NumList {
+    len: usize,
+    values: [f32; NumList::MAX],
+}
+
+impl NumList {
+    /// The most numbers a list holds.
+    pub const MAX: usize = 8;
+
+    /// A list of the first `MAX` of `values`.
+    pub fn new(values: &[f32]) -> Self {
+        let mut v = [0.0; Self::MAX];
+        let len = values.len().min(Self::MAX);
+        v[..len].copy_from_slice(&values[..len]);
+        NumList { len, values: v }
+    }
+
+    /// The numbers.
+    pub fn as_slice(&self) -> &[f32] {
+        &self.values[..self.len]
+    }
+}
+
+/// The `[hatch]` table: tone rendered as nested hatching, in full ink, so
+/// every renderer and printer shows the same picture. The photo's tone
+/// (its luma blurred at 1.5 % of the face width, through `gamma`) is cut at
+/// `levels`; where it is darker than a level, that level's hatch lines are
+/// drawn: the first level at `spacing`, the second in between (half the
+/// spacing), the third across at the next of `angles`, the fourth in
+/// between those, and so on. Every line of a lighter level is also in each
+/// darker one, so a tone change adds or removes lines and never re-lays
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hatch {
+    /// Whether tone is hatched. Default false.
+    pub draw: bool,
+    /// Ink colour of the hatch lines. Default `#000000`.
+    pub color: Color,
+    /// The tone levels, luma 0..=1 from light to dark, 1 to 8 of them.
+    /// Default `[0.85, 0.65, 0.45, 0.25]`.
+    pub levels: NumList,
+    /// Hatch directions in degrees, -180..=180 (0 = horizontal, positive
+    /// counter-clockwise), 1 to 8; each serves two levels. Default
+    /// `[45, -45]`.
+    pub angles: NumList,
+    /// Distance between the lines of the first level, px, 1..=100.
+    /// Default 4.
+    pub spacing: f32,
+    /// Width of a hatch line, px, 0.1..=20. Default 0.9.
+    pub width: f32,
+    /// Amplitude of a hatch line's gentle wobble, px, 0..=5. Default 0.3.
+    pub wobble: f32,
+    /// How far a line runs past the edge of its tone region, px, 0..=20.
+    /// Default 0.5.
+    pub overshoot: f32,
+    /// Length over which a line's ends narrow, px, 0..=20. Default 1.5.
+    pub taper: f32,
+    /// The tone curve: tone is `luma^gamma`, 0.2..=5 (below 1 darkens the
+    /// mid-tones). Default 1.
+    pub gamma: f32,
 }
 
 /// The `[detail]` table: the detail strokes.
@@ -405,6 +472,18 @@ impl Default for Style {
                 tau_low: 0.85,
                 passes: 2,
             },
+            hatch: Hatch {
+                draw: false,
+                color: Color::BLACK,
+                levels: NumList::new(&[0.85, 0.65, 0.45, 0.25]),
+                angles: NumList::new(&[45.0, -45.0]),
+                spacing: 4.0,
+                width: 0.9,
+                wobble: 0.3,
+                overshoot: 0.5,
+                taper: 1.5,
+                gamma: 1.0,
+            },
             detail: Detail {
                 width: 1.0,
                 intensity: 1.0,
@@ -450,6 +529,10 @@ impl Style {
                         Some(text) => text,
                         None => continue,
                     },
+                    Val::List(l) => {
+                        let items: Vec<String> = l.as_slice().iter().map(|x| format!("{x:?}")).collect();
+                        format!("[{}]", items.join(", "))
+                    }
                 };
                 out.push_str(&format!("{} = {value}\n", spec.key));
             }
@@ -477,7 +560,7 @@ fn min_length_toml(m: &MinLength) -> Option<String> {
 // The schema
 // ---------------------------------------------------------------------------
 
-pub(super) const TABLES: [&str; 5] = ["paper", "base", "lines", "detail", "fit"];
+pub(super) const TABLES: [&str; 6] = ["paper", "base", "lines", "hatch", "detail", "fit"];
 pub(super) const TOP_KEYS: [&str; 2] = ["name", "extends"];
 
 /// One parsed value of a key.
@@ -489,6 +572,7 @@ pub(super) enum Val {
     Color(Color),
     Word(usize),
     MinLen(MinLength),
+    List(NumList),
 }
 
 pub(super) enum Kind {
@@ -508,6 +592,12 @@ pub(super) enum Kind {
     Color,
     Word(&'static [&'static str]),
     MinLen,
+    /// A list of 1 to [`NumList::MAX`] numbers, each in an inclusive range.
+    List {
+        min: f32,
+        max: f32,
+        unit: &'static str,
+    },
 }
 
 pub(super) struct Spec {
@@ -545,6 +635,19 @@ macro_rules! spec {
                 }
             },
             get: |s| Val::Int(u64::from(s.$($f).+)),
+        }
+    };
+    (list $t:literal . $k:literal, $min:literal ..= $max:literal $unit:literal, $($f:ident).+) => {
+        Spec {
+            table: $t,
+            key: $k,
+            kind: Kind::List { min: $min, max: $max, unit: $unit },
+            set: |s, v| {
+                if let Val::List(x) = v {
+                    s.$($f).+ = x;
+                }
+            },
+            get: |s| Val::List(s.$($f).+),
         }
     };
     (bool $t:literal . $k:literal, $($f:ident).+) => {
@@ -619,6 +722,16 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
     spec!(num "lines"."tau_low", 0.01..=1.0 "", lines.tau_low),
     spec!(int "lines"."passes", 1..=4, "", u32, lines.passes),
+    spec!(bool "hatch"."draw", hatch.draw),
+    spec!(color "hatch"."color", hatch.color),
+    spec!(list "hatch"."levels", 0.0..=1.0 "", hatch.levels),
+    spec!(list "hatch"."angles", -180.0..=180.0 "degrees", hatch.angles),
+    spec!(num "hatch"."spacing", 1.0..=100.0 "px", hatch.spacing),
+    spec!(num "hatch"."width", 0.1..=20.0 "px", hatch.width),
+    spec!(num "hatch"."wobble", 0.0..=5.0 "px", hatch.wobble),
+    spec!(num "hatch"."overshoot", 0.0..=20.0 "px", hatch.overshoot),
+    spec!(num "hatch"."taper", 0.0..=20.0 "px", hatch.taper),
+    spec!(num "hatch"."gamma", 0.2..=5.0 "", hatch.gamma),
     spec!(num "detail"."width", 0.05..=50.0 "px", detail.width),
     spec!(num "detail"."intensity", 0.0..=1.0 "", detail.intensity),
     spec!(color "detail"."color", detail.color),
