@@ -748,7 +748,11 @@ mod tests {
             let lines = fdog_lines(&he, tau);
             for x in 0..200 {
                 let v = he.get(x, 0);
-                assert_eq!(lines.get(x, 0), v < 0.0 && 1.0 + v.tanh() < tau, "τ {tau}, H {v}");
+                assert_eq!(
+                    lines.get(x, 0),
+                    v < 0.0 && 1.0 + v.tanh() < tau,
+                    "τ {tau}, H {v}"
+                );
             }
         }
     }

@@ -134,7 +134,8 @@ pub fn hatch(tone: &Tone, width: u32, height: u32, p: &HatchParams) -> Vec<Hatch
                     (true, None) => run = Some(t),
                     (false, Some(t0)) => {
                         let (a, b) = (t0 - p.overshoot, t - STEP + p.overshoot);
-                        if let Some(r) = make_run(level, &point, &inside_picture, (a, b), n, p, seed)
+                        if let Some(r) =
+                            make_run(level, &point, &inside_picture, (a, b), n, p, seed)
                         {
                             out.push(r);
                         }
@@ -168,7 +169,7 @@ fn make_run(
         b -= STEP;
     }
     let length = b - a;
-    if !(length >= p.min_length.max(STEP)) {
+    if length.is_nan() || length < p.min_length.max(STEP) {
         return None;
     }
     let at = |t: f32| {
@@ -286,7 +287,11 @@ mod tests {
             let limit = params().levels[r.level];
             for c in &r.cubics {
                 let mid = c.eval(0.5);
-                assert!(ramp().at(mid) < limit + 0.05, "level {} at {mid:?}", r.level);
+                assert!(
+                    ramp().at(mid) < limit + 0.05,
+                    "level {} at {mid:?}",
+                    r.level
+                );
             }
         }
         // Four levels: two directions.
@@ -309,7 +314,10 @@ mod tests {
             map: GrayF::from_fn(100, 40, |x, y| light.map.get(x, y) * 0.8),
             unit: 1.0,
         };
-        let (a, b) = (hatch(&light, 100, 40, &params()), hatch(&dark, 100, 40, &params()));
+        let (a, b) = (
+            hatch(&light, 100, 40, &params()),
+            hatch(&dark, 100, 40, &params()),
+        );
         for r in &a {
             let mid = r.cubics[r.cubics.len() / 2].eval(0.5);
             let found = b.iter().any(|s| {
@@ -341,11 +349,23 @@ mod tests {
         for r in &runs {
             for c in &r.cubics {
                 for q in [c.p0, c.p3] {
-                    assert!((-0.6..=50.6).contains(&q[0]) && (-0.6..=50.6).contains(&q[1]), "{q:?}");
+                    assert!(
+                        (-0.6..=50.6).contains(&q[0]) && (-0.6..=50.6).contains(&q[1]),
+                        "{q:?}"
+                    );
                 }
             }
         }
-        assert!(hatch(&Tone { map: GrayF::new(0, 0), unit: 1.0 }, 50, 50, &p).is_empty());
+        assert!(hatch(
+            &Tone {
+                map: GrayF::new(0, 0),
+                unit: 1.0
+            },
+            50,
+            50,
+            &p
+        )
+        .is_empty());
         assert!(hatch(&tone, 0, 0, &p).is_empty());
     }
 }

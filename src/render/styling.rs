@@ -8,10 +8,10 @@ use lyon::math::{point, Angle};
 use lyon::path::Path as LyonPath;
 
 use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPath};
+use super::hatch::{hatch, HatchParams};
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
 use crate::scene::{Region, Scene, Stroke};
-use super::hatch::{hatch, HatchParams};
 use crate::style::{BaseMode, Cap, Color, Dots, Join, Lines, Style};
 
 fn rgb(c: Color) -> [u8; 3] {

@@ -1,9 +1,10 @@
 //! Drawing styles: how a portrait is inked, read from small TOML files.
 //!
 //! A style says what the paper looks like, how the two-tone regions (the
-//! *base*) are drawn — filled, outlined, hatched or left out — how the
-//! tracked feature lines (the *detail*) are stroked, and how tightly the
-//! Bézier fit follows the pixel chains. Three styles are built in
+//! *base*) are drawn — filled, outlined, hatched or left out — how the line
+//! layer (the coherent lines of the whole photo) is drawn, whether the
+//! photo's tone is hatched, how the tracked feature lines (the *detail*)
+//! are stroked, and how tightly the Bézier fit follows the pixel chains. Three styles are built in
 //! ([`builtin_names`]); a style file may `extends` a built-in or another
 //! file and change only the keys it names. The file format is documented
 //! key by key in `styles/README.md`.
@@ -15,11 +16,11 @@
 //! ([`StyleErrors`]).
 //!
 //! ```
-//! # use linemorph::style::{parse_style, BaseMode};
+//! # use linemorph::style::parse_style;
 //! let pack = "name = \"blue-ink\"\nextends = \"pen-and-ink\"\n[detail]\ncolor = \"#1a2a6c\"\n";
 //! let style = parse_style(pack, &mut |_| None).unwrap();
 //! assert_eq!(style.detail.color.to_hex(), "#1a2a6c");
-//! assert_eq!(style.base.mode, BaseMode::Hatch); // inherited from pen-and-ink
+//! assert!(style.hatch.draw); // inherited from pen-and-ink
 //! ```
 
 mod parse;

@@ -9,8 +9,8 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::schema::{
-    NumList,
-    Color, Kind, MinLength, Spec, Style, Val, MIN_LENGTH_MAX, SPECS, TABLES, TOP_KEYS, WINDOW_NAMES,
+    Color, Kind, MinLength, NumList, Spec, Style, Val, MIN_LENGTH_MAX, SPECS, TABLES, TOP_KEYS,
+    WINDOW_NAMES,
 };
 use super::validate::{
     backquote, check_range, describe_range, locate, locate_all, quote, shorten, suggest,
@@ -318,7 +318,12 @@ fn parse_list(
     let range = describe_range(min, max, unit);
     let expected = format!("a list of 1 to {} numbers {range}", NumList::MAX);
     let DeValue::Array(items) = value.get_ref() else {
-        return Err(vec![type_error(value.span(), key, &expected, value.get_ref())]);
+        return Err(vec![type_error(
+            value.span(),
+            key,
+            &expected,
+            value.get_ref(),
+        )]);
     };
     if items.is_empty() || items.len() > NumList::MAX {
         return Err(vec![RawError::new(

@@ -530,7 +530,8 @@ impl Style {
                         None => continue,
                     },
                     Val::List(l) => {
-                        let items: Vec<String> = l.as_slice().iter().map(|x| format!("{x:?}")).collect();
+                        let items: Vec<String> =
+                            l.as_slice().iter().map(|x| format!("{x:?}")).collect();
                         format!("[{}]", items.join(", "))
                     }
                 };
@@ -722,16 +723,6 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
     spec!(num "lines"."tau_low", 0.01..=1.0 "", lines.tau_low),
     spec!(int "lines"."passes", 1..=4, "", u32, lines.passes),
-    spec!(bool "hatch"."draw", hatch.draw),
-    spec!(color "hatch"."color", hatch.color),
-    spec!(list "hatch"."levels", 0.0..=1.0 "", hatch.levels),
-    spec!(list "hatch"."angles", -180.0..=180.0 "degrees", hatch.angles),
-    spec!(num "hatch"."spacing", 1.0..=100.0 "px", hatch.spacing),
-    spec!(num "hatch"."width", 0.1..=20.0 "px", hatch.width),
-    spec!(num "hatch"."wobble", 0.0..=5.0 "px", hatch.wobble),
-    spec!(num "hatch"."overshoot", 0.0..=20.0 "px", hatch.overshoot),
-    spec!(num "hatch"."taper", 0.0..=20.0 "px", hatch.taper),
-    spec!(num "hatch"."gamma", 0.2..=5.0 "", hatch.gamma),
     spec!(num "detail"."width", 0.05..=50.0 "px", detail.width),
     spec!(num "detail"."intensity", 0.0..=1.0 "", detail.intensity),
     spec!(color "detail"."color", detail.color),
@@ -753,6 +744,18 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "detail"."dot_radius", 0.0..=20.0 "px", detail.dot_radius),
     spec!(num "detail"."jitter", 0.0..=5.0 "px", detail.jitter),
     spec!(int "detail"."seed", 0..=u64::MAX, "", u64, detail.seed),
+    // After [detail], so a misplaced `width` is suggested as the detail
+    // stroke's.
+    spec!(bool "hatch"."draw", hatch.draw),
+    spec!(color "hatch"."color", hatch.color),
+    spec!(list "hatch"."levels", 0.0..=1.0 "", hatch.levels),
+    spec!(list "hatch"."angles", -180.0..=180.0 "degrees", hatch.angles),
+    spec!(num "hatch"."spacing", 1.0..=100.0 "px", hatch.spacing),
+    spec!(num "hatch"."width", 0.1..=20.0 "px", hatch.width),
+    spec!(num "hatch"."wobble", 0.0..=5.0 "px", hatch.wobble),
+    spec!(num "hatch"."overshoot", 0.0..=20.0 "px", hatch.overshoot),
+    spec!(num "hatch"."taper", 0.0..=20.0 "px", hatch.taper),
+    spec!(num "hatch"."gamma", 0.2..=5.0 "", hatch.gamma),
     spec!(num "fit"."tolerance", 0.05..=10.0 "px", fit.tolerance),
     spec!(num "fit"."corner_angle", 1.0..=179.0 "degrees", fit.corner_angle),
 ];

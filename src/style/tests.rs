@@ -79,9 +79,14 @@ fn builtins_differ_in_kind() {
     assert_eq!(line.detail.color, Color::BLACK);
 
     assert_ne!(pen.paper.color, Color::WHITE);
-    assert_eq!(pen.base.mode, BaseMode::Hatch);
+    assert_eq!(pen.base.mode, BaseMode::None);
+    assert!(pen.hatch.draw && !line.hatch.draw && !two.hatch.draw);
+    assert!(pen.lines.draw);
+    // Full ink everywhere, at a width no renderer loses.
+    assert!(pen.hatch.width >= 0.8 && pen.lines.width_min >= 0.8);
+    assert_eq!((pen.detail.intensity, pen.lines.intensity), (1.0, 1.0));
     assert!((pen.detail.taper - 0.3).abs() < 0.05);
-    assert!((pen.detail.width - 1.6).abs() < 0.2);
+    assert!((pen.detail.width - 1.4).abs() < 0.2);
     assert!(pen.detail.jitter > 0.0);
     let ink = pen.detail.color;
     assert_ne!(ink, Color::BLACK);
@@ -112,15 +117,15 @@ fn empty_file_gives_defaults_without_a_name() {
 #[test]
 fn one_key_over_pen_and_ink_changes_only_that_key() {
     let pen = builtin("pen-and-ink").unwrap();
-    let pack = "name = \"pen-and-ink\"\nextends = \"pen-and-ink\"\n[base]\nhatch_spacing = 5\n";
+    let pack = "name = \"pen-and-ink\"\nextends = \"pen-and-ink\"\n[hatch]\nspacing = 5\n";
     let style = parse(pack).unwrap();
     let mut expected = pen.clone();
-    expected.base.hatch_spacing = 5.0;
+    expected.hatch.spacing = 5.0;
     assert_eq!(style, expected);
     // And in the written-out form exactly one line differs.
     let (a, b) = (pen.to_toml(), style.to_toml());
     let diff: Vec<_> = a.lines().zip(b.lines()).filter(|(x, y)| x != y).collect();
-    assert_eq!(diff, [("hatch_spacing = 2.6", "hatch_spacing = 5.0")]);
+    assert_eq!(diff, [("spacing = 4.0", "spacing = 5.0")]);
 }
 
 #[test]
