@@ -5,14 +5,17 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use linemorph::portrait::{analyze, line_art_scene, portrait_drawing, style_lod};
+use linemorph::portrait::{analyze, line_art_scene, portrait_scene, style_lod, styled_record};
 use linemorph::raster::Bitmap;
 use linemorph::render::drawing::Drawing;
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::plotter::{order, pen_lines, place, plotter_svg, travel, Order, Paper};
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
 use linemorph::render::{render_two_tone, View};
+use linemorph::scene::Scene;
+use linemorph::style::Style;
 
 use super::input::{load, parse_frect, AnalysisArgs, LodArgs, PhotoArgs};
 use super::output::{check_distinct, check_not_input, png_bytes, write_atomic, Staged};
@@ -52,6 +55,31 @@ pub struct PortraitArgs {
     /// The two-tone illustration only: with a PNG output, exactly the two-tone bitmap.
     #[arg(long)]
     no_details: bool,
+    /// Write a pen-plotter SVG: the lines a pen draws (no fills), in mm on --paper, one layer per pen colour, ordered to cut pen-up travel.
+    #[arg(long)]
+    plotter: bool,
+    /// Plotter paper: A3, A4, A5, Letter, Legal or WxHmm (turned to landscape for a wide photo).
+    #[arg(long, value_name = "SIZE", default_value = "A4", requires = "plotter")]
+    paper: String,
+    /// Plotter margin on every side, mm.
+    #[arg(long, value_name = "MM", default_value_t = 10.0, requires = "plotter")]
+    margin: f32,
+    /// Plotter pen width for the preview stroke, mm.
+    #[arg(long, value_name = "MM", default_value_t = 0.3, requires = "plotter")]
+    pen_width: f32,
+    /// Plotter path order: as the portrait lists them, greedy nearest-neighbour, or greedy then 2-opt.
+    #[arg(long, value_enum, default_value = "optimized", requires = "plotter")]
+    plot_order: PlotOrder,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum PlotOrder {
+    /// The order of the portrait's layers and strokes.
+    None,
+    /// Lines that touch merged, then nearest-neighbour order.
+    Greedy,
+    /// Greedy, then 2-opt passes.
+    Optimized,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -81,6 +109,28 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
 /// Runs `linemorph portrait`.
 pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let kind = output_kind(&a.output)?;
+    let paper = if a.plotter {
+        if kind != Kind::Svg {
+            return Err(CliError::usage_at(
+                &a.output,
+                "--plotter writes an SVG; name the output .svg".into(),
+            ));
+        }
+        if !(a.pen_width > 0.0 && a.pen_width <= 10.0) {
+            return Err(CliError::usage(format!(
+                "--pen-width must be within (0, 10] mm, got {}",
+                a.pen_width
+            )));
+        }
+        Some(Paper::parse(&a.paper, a.margin).ok_or_else(|| {
+            CliError::usage(format!(
+                "--paper {} with --margin {}: name A3, A4, A5, Letter or Legal, or give WxHmm, with margins narrower than half the sheet",
+                a.paper, a.margin
+            ))
+        })?)
+    } else {
+        None
+    };
     if !(a.zoom > 0.0 && a.zoom <= 64.0) {
         return Err(CliError::usage(format!(
             "--zoom must be within (0, 64], got {}",
@@ -157,14 +207,26 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
             scene.strokes.clear();
             scene.dots.clear();
         }
-        let drawing = style_scene(&scene, &style);
-        let bytes = drawing_bytes(&a, kind, &drawing, view, (ow, oh), None, thresholds)?;
+        let bytes = match &paper {
+            Some(paper) => plotter_bytes(&scene, &style, paper, &a),
+            None => {
+                let drawing = style_scene(&scene, &style);
+                drawing_bytes(&a, kind, &drawing, view, (ow, oh), None, thresholds)?
+            }
+        };
         return write_atomic(&a.output, &bytes);
     }
     let analysis = analyze(&photo.luma, &photo.layout, &opts);
-    let (rec, drawing) = portrait_drawing(&analysis, &lod, &style);
-    let two_tone = a.no_details.then_some(&analysis.two_tone);
-    let bytes = drawing_bytes(&a, kind, &drawing, view, (ow, oh), two_tone, thresholds)?;
+    let rec = styled_record(&analysis, &lod, &style);
+    let scene = portrait_scene(&analysis, &rec, &lod, &style);
+    let bytes = match &paper {
+        Some(paper) => plotter_bytes(&scene, &style, paper, &a),
+        None => {
+            let drawing = style_scene(&scene, &style);
+            let two_tone = a.no_details.then_some(&analysis.two_tone);
+            drawing_bytes(&a, kind, &drawing, view, (ow, oh), two_tone, thresholds)?
+        }
+    };
     // The portrait and its record are renamed into place together.
     let mut out = Staged::default();
     out.add(&a.output, &bytes)?;
@@ -172,6 +234,35 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         out.add(path, rec.to_json().as_bytes())?;
     }
     out.commit()
+}
+
+/// The plotter SVG of a scene on `paper`, its lines ordered per pen as the
+/// flags ask; prints the pen-down and pen-up lengths on stderr.
+fn plotter_bytes(scene: &Scene, style: &Style, paper: &Paper, a: &PortraitArgs) -> Vec<u8> {
+    let paper = paper.oriented_for(scene.width as f32, scene.height as f32);
+    let how = match a.plot_order {
+        PlotOrder::None => Order::AsIs,
+        PlotOrder::Greedy => Order::Greedy,
+        PlotOrder::Optimized => Order::Optimized,
+    };
+    let mut pens = place(&pen_lines(scene, style), scene.width, scene.height, &paper);
+    let (mut down, mut up, mut lines) = (0.0, 0.0, 0);
+    for pen in &mut pens {
+        pen.lines = order(std::mem::take(&mut pen.lines), [0.0, 0.0], how);
+        let (d, u) = travel(&pen.lines, [0.0, 0.0]);
+        down += d;
+        up += u;
+        lines += pen.lines.len();
+    }
+    eprintln!(
+        "plotter: {lines} lines for {} pen(s) on {}×{} mm: pen down {:.2} m, pen up {:.2} m",
+        pens.len(),
+        paper.width,
+        paper.height,
+        down / 1000.0,
+        up / 1000.0
+    );
+    plotter_svg(&pens, &paper, a.pen_width).into_bytes()
 }
 
 /// The drawing encoded as the output asks: the viewer page (with the level

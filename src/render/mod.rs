@@ -12,6 +12,7 @@ pub mod hatch;
 pub mod html;
 pub mod overlay;
 pub mod paint;
+pub mod plotter;
 pub mod raster;
 pub mod sheet;
 pub mod smil;

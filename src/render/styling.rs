@@ -513,6 +513,21 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
     })
 }
 
+/// The hatching a style asks for (a line shorter than twice its width is
+/// not drawn).
+pub(crate) fn hatch_params(style: &Style) -> HatchParams {
+    let h = &style.hatch;
+    HatchParams {
+        levels: h.levels.as_slice().to_vec(),
+        angles: h.angles.as_slice().to_vec(),
+        spacing: h.spacing,
+        overshoot: h.overshoot,
+        wobble: h.wobble,
+        gamma: h.gamma,
+        min_length: 2.0 * h.width,
+    }
+}
+
 /// The hatching of the scene's tone as the style asks, full ink: with a
 /// `taper`, one filled outline per hatch line narrowing over `taper` pixels
 /// at both ends; without, the centre lines stroked with round ends (a
@@ -521,16 +536,7 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
 fn hatch_layer(scene: &Scene, style: &Style) -> Option<Layer> {
     let h = &style.hatch;
     let tone = scene.tone.as_ref().filter(|_| h.draw)?;
-    let params = HatchParams {
-        levels: h.levels.as_slice().to_vec(),
-        angles: h.angles.as_slice().to_vec(),
-        spacing: h.spacing,
-        overshoot: h.overshoot,
-        wobble: h.wobble,
-        gamma: h.gamma,
-        min_length: 2.0 * h.width,
-    };
-    let runs = hatch(tone, scene.width, scene.height, &params);
+    let runs = hatch(tone, scene.width, scene.height, &hatch_params(style));
     let (paths, paint) = if h.taper > 0.0 {
         let paths = runs
             .iter()
