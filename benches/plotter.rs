@@ -22,7 +22,7 @@ fn lines() -> Vec<Polyline> {
             let (x, y, a, l) = (
                 1000.0 * next(),
                 1000.0 * next(),
-                6.28 * next(),
+                std::f32::consts::TAU * next(),
                 2.0 + 20.0 * next(),
             );
             vec![[x, y], [x + l * a.cos(), y + l * a.sin()]]

@@ -487,11 +487,11 @@ impl Paper {
 /// straight segments to 0.01 mm, stroked `pen_mm` wide for the preview.
 pub fn plotter_svg(pens: &[Pen], paper: &Paper, pen_mm: f32) -> String {
     let mut s = String::new();
-    let _ = write!(
+    let _ = writeln!(
         s,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" \
          xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
-         width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\">\n",
+         width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\">",
         w = mm(paper.width),
         h = mm(paper.height)
     );
