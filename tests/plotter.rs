@@ -56,10 +56,7 @@ fn plotter_svg_is_strokes_in_mm_on_layers_in_a_short_order() {
     // Every point on the sheet.
     for d in svg.split("d=\"").skip(1) {
         let d = &d[..d.find('"').unwrap()];
-        for n in d
-            .split(|c: char| c == 'M' || c == 'L' || c == ' ')
-            .filter(|s| !s.is_empty())
-        {
+        for n in d.split(['M', 'L', ' ']).filter(|s| !s.is_empty()) {
             let v: f64 = n.parse().unwrap();
             assert!((0.0..=297.0).contains(&v), "{v}");
         }
