@@ -213,6 +213,7 @@ pub fn tone(luma: &GrayImage, face_width: f32) -> Tone {
     Tone {
         map: gaussian_blur(&small, 0.015 * face_width / unit),
         unit,
+        face_width,
     }
 }
 

@@ -1,13 +1,15 @@
-//! The HTML viewer and the animated SVG in a real browser: headless
-//! Chromium, driven from its command line (`--dump-dom`, `--screenshot`),
-//! with no network and a fresh profile per run.
+//! Our outputs in the real clients that play them: the HTML viewer and the
+//! animated SVG in headless Chromium, driven from its command line
+//! (`--dump-dom`, `--screenshot`) with no network and a fresh profile per
+//! run, and portraits rasterised by librsvg (`rsvg-convert`) and Chromium
+//! against our own renderer.
 //!
-//! These tests need Debian's `chromium` (`apt-get install chromium`; `.ci/run`
-//! installs it). Without it they are reported as ignored, with the reason,
-//! never as passed; with `LINEMORPH_REQUIRE_BROWSER=1` (set by `.ci/run`) a
-//! missing Chromium fails them instead. The file has its own harness
-//! (libtest-mimic) because only a runtime check can tell whether the
-//! browser is there.
+//! These tests need Debian's `chromium` and `librsvg2-bin` (`.ci/run`
+//! installs both). Without them they are reported as ignored, with the
+//! reason, never as passed; with `LINEMORPH_REQUIRE_BROWSER=1` (set by
+//! `.ci/run`) a missing client fails them instead. The file has its own
+//! harness (libtest-mimic) because only a runtime check can tell whether
+//! the clients are there.
 
 mod common;
 
@@ -17,45 +19,103 @@ use std::process::Command;
 use common::{ok as linemorph, sample, scratch};
 use libtest_mimic::{Arguments, Failed, Trial};
 
-const TESTS: [(&str, fn()); 3] = [
+/// A program a test needs.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Client {
+    Chromium,
+    Rsvg,
+}
+
+impl Client {
+    fn found(self) -> bool {
+        match self {
+            Client::Chromium => find_chromium().is_some(),
+            Client::Rsvg => find_on_path(&["rsvg-convert"]).is_some(),
+        }
+    }
+
+    fn how_to_install(self) -> &'static str {
+        match self {
+            Client::Chromium => {
+                "Chromium not found (install Debian's package with `apt-get install chromium`, \
+                 or set CHROMIUM to its path)"
+            }
+            Client::Rsvg => {
+                "rsvg-convert not found (install Debian's package with \
+                 `apt-get install librsvg2-bin`)"
+            }
+        }
+    }
+}
+
+type Test = (&'static str, fn(), &'static [Client]);
+
+const TESTS: [Test; 4] = [
     (
         "viewer_shows_more_lines_when_zoomed",
         viewer_shows_more_lines_when_zoomed,
+        &[Client::Chromium],
     ),
     (
         "animated_svg_in_the_browser_matches_the_end_frames",
         animated_svg_in_the_browser_matches_the_end_frames,
+        &[Client::Chromium],
     ),
-    ("player_page_runs_and_seeks", player_page_runs_and_seeks),
+    (
+        "player_page_runs_and_seeks",
+        player_page_runs_and_seeks,
+        &[Client::Chromium],
+    ),
+    (
+        "pen_and_ink_looks_the_same_in_librsvg_and_chromium",
+        pen_and_ink_looks_the_same_in_librsvg_and_chromium,
+        &[Client::Rsvg, Client::Chromium],
+    ),
 ];
 
 fn main() -> std::process::ExitCode {
     let args = Arguments::from_args();
     let required = std::env::var_os("LINEMORPH_REQUIRE_BROWSER").is_some_and(|v| v == "1");
-    let found = find_chromium();
-    if found.is_none() && !required {
-        eprintln!(
-            "browser tests ignored: Chromium not found (install Debian's package with \
-             `apt-get install chromium`, or set CHROMIUM to its path)"
-        );
+    let missing: Vec<Client> = [Client::Chromium, Client::Rsvg]
+        .into_iter()
+        .filter(|c| !c.found())
+        .collect();
+    if !required {
+        for c in &missing {
+            eprintln!("tests that need it are ignored: {}", c.how_to_install());
+        }
     }
     let trials = TESTS
         .iter()
-        .map(|&(name, test)| {
-            let missing = found.is_none();
+        .map(|&(name, test, needs)| {
+            let lacking: Vec<Client> = needs
+                .iter()
+                .copied()
+                .filter(|c| missing.contains(c))
+                .collect();
+            let ignored = !lacking.is_empty() && !required;
             Trial::test(name, move || {
-                if missing {
-                    return Err(Failed::from(
-                        "Chromium is required (LINEMORPH_REQUIRE_BROWSER=1) but not found",
-                    ));
+                if let Some(c) = lacking.first() {
+                    return Err(Failed::from(format!(
+                        "required (LINEMORPH_REQUIRE_BROWSER=1) but {}",
+                        c.how_to_install()
+                    )));
                 }
                 test();
                 Ok(())
             })
-            .with_ignored_flag(missing && !required)
+            .with_ignored_flag(ignored)
         })
         .collect();
     libtest_mimic::run(&args, trials).exit_code()
+}
+
+/// The first of `names` found on the `PATH`.
+fn find_on_path(names: &[&str]) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| names.iter().map(move |n| dir.join(n)))
+        .find(|c| c.is_file())
 }
 
 /// Chromium's path: `$CHROMIUM`, else `chromium` or `chromium-browser` on
@@ -64,10 +124,7 @@ fn find_chromium() -> Option<PathBuf> {
     if let Some(c) = std::env::var_os("CHROMIUM").filter(|c| !c.is_empty()) {
         return Some(PathBuf::from(c)).filter(|c| c.exists());
     }
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .flat_map(|dir| ["chromium", "chromium-browser"].map(|n| dir.join(n)))
-        .find(|c| c.is_file())
+    find_on_path(&["chromium", "chromium-browser"])
 }
 
 fn chromium() -> PathBuf {
@@ -417,4 +474,106 @@ fn player_page_runs_and_seeks() {
         differing > 1000,
         "seeking to B changes the picture ({differing} pixels)"
     );
+}
+
+/// Luma of an RGBA image composited over white, as floats.
+fn luma_over_white(img: &image::RgbaImage) -> Vec<f32> {
+    img.pixels()
+        .map(|p| {
+            let a = p.0[3] as f32 / 255.0;
+            let c = |i: usize| p.0[i] as f32 * a + 255.0 * (1.0 - a);
+            0.299 * c(0) + 0.587 * c(1) + 0.114 * c(2)
+        })
+        .collect()
+}
+
+/// A 5×5 box blur of a `w × h` plane (clamped at the borders).
+fn box5(v: &[f32], w: usize, h: usize) -> Vec<f32> {
+    let at = |x: isize, y: isize| {
+        v[(y.clamp(0, h as isize - 1) as usize) * w + x.clamp(0, w as isize - 1) as usize]
+    };
+    (0..h * w)
+        .map(|i| {
+            let (x, y) = ((i % w) as isize, (i / w) as isize);
+            let mut s = 0.0;
+            for dy in -2..=2 {
+                for dx in -2..=2 {
+                    s += at(x + dx, y + dy);
+                }
+            }
+            s / 25.0
+        })
+        .collect()
+}
+
+/// The share of pixels whose luma agrees within 64 levels, and the mean
+/// difference of the 5 px blurred tones, grey levels.
+fn compare(ours: &image::RgbaImage, theirs: &image::RgbaImage) -> (f64, f64) {
+    assert_eq!(ours.dimensions(), theirs.dimensions());
+    let (w, h) = (ours.width() as usize, ours.height() as usize);
+    let (a, b) = (luma_over_white(ours), luma_over_white(theirs));
+    let agree = a
+        .iter()
+        .zip(&b)
+        .filter(|(p, q)| (*p - *q).abs() <= 64.0)
+        .count() as f64
+        / a.len() as f64;
+    let (ba, bb) = (box5(&a, w, h), box5(&b, w, h));
+    let tone = ba
+        .iter()
+        .zip(&bb)
+        .map(|(p, q)| (p - q).abs() as f64)
+        .sum::<f64>()
+        / ba.len() as f64;
+    (agree, tone)
+}
+
+/// Pen-and-ink is drawn in full ink at widths no rasteriser loses, so
+/// librsvg and Chromium draw our SVG as our own renderer draws the PNG:
+/// the same pixels, and the same tone once blurred.
+fn pen_and_ink_looks_the_same_in_librsvg_and_chromium() {
+    let dir = scratch("renderers");
+    for photo in ["grace_hopper.jpg", "woman_smile.png"] {
+        let (svg, png) = (dir.join("p.svg"), dir.join("p.png"));
+        for out in [&svg, &png] {
+            linemorph(&[
+                "portrait".as_ref(),
+                sample(photo).as_os_str(),
+                "--style".as_ref(),
+                "pen-and-ink".as_ref(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ]);
+        }
+        let ours = image::open(&png).unwrap().to_rgba8();
+        let (w, h) = ours.dimensions();
+        let rsvg = dir.join("rsvg.png");
+        let status = Command::new(find_on_path(&["rsvg-convert"]).unwrap())
+            .arg(&svg)
+            .arg("-o")
+            .arg(&rsvg)
+            .status()
+            .expect("rsvg-convert runs");
+        assert!(status.success());
+        let shot = dir.join("chromium.png");
+        browse(
+            &dir,
+            &url(&svg),
+            &[
+                format!("--window-size={w},{h}"),
+                "--virtual-time-budget=500".into(),
+                format!("--screenshot={}", shot.display()),
+            ],
+        );
+        for (who, path) in [("librsvg", &rsvg), ("Chromium", &shot)] {
+            let theirs = image::open(path).unwrap().to_rgba8();
+            let (agree, tone) = compare(&ours, &theirs);
+            eprintln!("{photo}: {who} agrees with our PNG on {agree:.4} of pixels; blurred tones differ by {tone:.2} grey levels");
+            assert!(
+                agree >= 0.98,
+                "{photo} in {who}: {agree:.4} of pixels agree"
+            );
+            assert!(tone <= 3.0, "{photo} in {who}: tones differ by {tone:.2}");
+        }
+    }
 }

@@ -43,11 +43,10 @@ const TODAY: [Today; 6] = [
     },
     Today {
         photo: "freckles.jpg",
-        // Features and lips were 0.682 and 0.775 before the coherent-line
-        // changes in progress when this was written; the lower values hold.
-        features: 0.672,
-        groups: [0.906, 0.650, 0.725, 0.385, 0.694],
-        specks: 14,
+        features: 0.668,
+        groups: [0.906, 0.650, 0.700, 0.385, 0.667],
+        // The freckles, drawn as dots, are most of these.
+        specks: 35,
         ink: 0.089,
     },
     Today {

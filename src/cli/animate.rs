@@ -16,7 +16,7 @@ use linemorph::raster::{Bitmap, GrayF};
 use linemorph::render::drawing::Drawing;
 use linemorph::render::gif::{GifSink, Repeat};
 use linemorph::render::html::player_html;
-use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::paint::{render_frame, to_rgb};
 use linemorph::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use linemorph::render::styling::style_scene;
 use linemorph::render::View;
@@ -327,7 +327,7 @@ fn render_frames(drawings: &[Drawing], w: u32, h: u32) -> Result<image::RgbImage
     for d in &drawings[1..] {
         merged.layers.extend(d.layers.iter().cloned());
     }
-    let pixmap = render_drawing(&merged, View::whole(w, h))
+    let pixmap = render_frame(&merged, View::whole(w, h))
         .ok_or_else(|| CliError::internal("cannot render a frame".into()))?;
     Ok(to_rgb(&pixmap))
 }

@@ -16,7 +16,7 @@
 //!
 //! Pure geometry: a tone map in, cubic chains out.
 
-use crate::lines::bezier::{Cubic, Point};
+use crate::lines::bezier::Point;
 use crate::raster::GrayF;
 
 /// The photo's tone: its luma (`0..=1`, 0 black) blurred at the scale of
@@ -27,6 +27,34 @@ pub struct Tone {
     pub map: GrayF,
     /// Photo pixels per cell of `map`.
     pub unit: f32,
+    /// The width of the face it was made for, photo pixels.
+    pub face_width: f32,
+}
+
+/// The face width, photo pixels, at and above which hatching is drawn at
+/// the style's spacing and width; a smaller face gets it finer in
+/// proportion, so a face of any size has as many hatch lines across it.
+pub const HATCH_FACE: f32 = 250.0;
+
+/// The thinnest a hatch line is drawn however small the face, pixels:
+/// Skia (Chromium) draws strokes of a pixel or less as hairlines, a third
+/// lighter than their geometry, where librsvg draws what the geometry
+/// says, and a hatch's tone is nothing but that coverage.
+pub const MIN_WIDTH: f32 = 1.2;
+
+impl Tone {
+    /// The factor on the hatching's spacing and width for this face, for a
+    /// style whose lines are `width` wide: the face's size against
+    /// [`HATCH_FACE`], but never so small that a line would be thinner
+    /// than [`MIN_WIDTH`] (so the tone a level draws stays the same).
+    pub fn hatch_scale(&self, width: f32) -> f32 {
+        let face = if self.face_width > 0.0 && self.face_width < HATCH_FACE {
+            self.face_width / HATCH_FACE
+        } else {
+            1.0
+        };
+        face.max((MIN_WIDTH / width.max(1e-3)).min(1.0))
+    }
 }
 
 impl Tone {
@@ -68,6 +96,9 @@ pub struct HatchParams {
     pub gamma: f32,
     /// The shortest line drawn, pixels.
     pub min_length: f32,
+    /// The width lines are drawn at, pixels (it bounds how fine the
+    /// hatching of a small face gets, see [`Tone::hatch_scale`]).
+    pub line_width: f32,
 }
 
 /// One hatch line: the run of one family line through a tone region.
@@ -75,8 +106,10 @@ pub struct HatchParams {
 pub struct HatchRun {
     /// Its level (0 the lightest).
     pub level: usize,
-    /// Its centre line, pixels.
-    pub cubics: Vec<Cubic>,
+    /// Its centre line, a polyline, pixels. Straight pieces, not curves:
+    /// every renderer draws a straight piece on the same pixels, while each
+    /// flattens a curve its own way, and a hatch's tone is its pixels.
+    pub points: Vec<Point>,
     /// Its length, pixels.
     pub length: f32,
 }
@@ -85,6 +118,8 @@ pub struct HatchRun {
 const STEP: f32 = 0.5;
 /// The wobble's wavelength along a line, pixels.
 const WAVELENGTH: f32 = 24.0;
+/// The polyline's pieces per wavelength.
+const PIECES_PER_WAVE: f32 = 3.0;
 
 /// The hatch lines of `tone` over a `width × height` picture. Cost: one
 /// tone sample every half pixel along every line of every level, about
@@ -92,7 +127,7 @@ const WAVELENGTH: f32 = 24.0;
 /// portrait), plus the runs.
 pub fn hatch(tone: &Tone, width: u32, height: u32, p: &HatchParams) -> Vec<HatchRun> {
     let (w, h) = (width as f32, height as f32);
-    let spacing = p.spacing.max(0.5);
+    let spacing = (p.spacing * tone.hatch_scale(p.line_width)).max(0.5);
     let gamma = if p.gamma.is_finite() && p.gamma > 0.0 {
         p.gamma
     } else {
@@ -177,43 +212,18 @@ fn make_run(
         let off = p.wobble * noise(seed, t / WAVELENGTH);
         [q[0] + n[0] * off, q[1] + n[1] * off]
     };
-    let pieces = (length / WAVELENGTH).ceil().max(1.0) as usize;
+    let pieces = if p.wobble > 0.0 {
+        (length * PIECES_PER_WAVE / WAVELENGTH).ceil().max(1.0) as usize
+    } else {
+        1
+    };
     let step = length / pieces as f32;
-    let cubics = (0..pieces)
-        .map(|k| {
-            let t0 = a + k as f32 * step;
-            // Control points on the wobbling line at the thirds: a cubic
-            // through four points of it, close enough for a gentle wave.
-            let (q0, q1, q2, q3) = (
-                at(t0),
-                at(t0 + step / 3.0),
-                at(t0 + 2.0 * step / 3.0),
-                at(t0 + step),
-            );
-            through(q0, q1, q2, q3)
-        })
-        .collect();
+    let points = (0..=pieces).map(|k| at(a + k as f32 * step)).collect();
     Some(HatchRun {
         level,
-        cubics,
+        points,
         length,
     })
-}
-
-/// The cubic through `q0..q3` at parameters 0, ⅓, ⅔, 1.
-fn through(q0: Point, q1: Point, q2: Point, q3: Point) -> Cubic {
-    let c = |i: usize| {
-        let p1 = (-5.0 * q0[i] + 18.0 * q1[i] - 9.0 * q2[i] + 2.0 * q3[i]) / 6.0;
-        let p2 = (2.0 * q0[i] - 9.0 * q1[i] + 18.0 * q2[i] - 5.0 * q3[i]) / 6.0;
-        (p1, p2)
-    };
-    let ((x1, x2), (y1, y2)) = (c(0), c(1));
-    Cubic {
-        p0: q0,
-        p1: [x1, y1],
-        p2: [x2, y2],
-        p3: q3,
-    }
 }
 
 fn min_max(v: impl Iterator<Item = f32>) -> (f32, f32) {
@@ -252,6 +262,7 @@ mod tests {
             wobble: 0.0,
             gamma: 1.0,
             min_length: 1.0,
+            line_width: 1.0,
         }
     }
 
@@ -260,15 +271,16 @@ mod tests {
         Tone {
             map: GrayF::from_fn(100, 40, |x, _| 1.0 - x as f32 / 99.0),
             unit: 1.0,
+            face_width: 500.0,
         }
     }
 
     /// Ink coverage of the runs of levels `0..=upto` in a column strip.
     fn density(runs: &[HatchRun], x0: f32, x1: f32) -> f32 {
         runs.iter()
-            .flat_map(|r| r.cubics.iter())
+            .flat_map(|r| r.points.windows(2))
             .map(|c| {
-                let (a, b) = (c.p0, c.p3);
+                let (a, b) = (c[0], c[1]);
                 let len = (b[0] - a[0]).hypot(b[1] - a[1]);
                 let inside = ((a[0] + b[0]) / 2.0 >= x0 && (a[0] + b[0]) / 2.0 < x1) as u8 as f32;
                 len * inside
@@ -285,8 +297,8 @@ mod tests {
         // Every level's lines lie in the region of the level before.
         for r in &runs {
             let limit = params().levels[r.level];
-            for c in &r.cubics {
-                let mid = c.eval(0.5);
+            for c in r.points.windows(2) {
+                let mid = [(c[0][0] + c[1][0]) / 2.0, (c[0][1] + c[1][1]) / 2.0];
                 assert!(
                     ramp().at(mid) < limit + 0.05,
                     "level {} at {mid:?}",
@@ -298,8 +310,8 @@ mod tests {
         let dirs: Vec<bool> = runs
             .iter()
             .map(|r| {
-                let c = &r.cubics[0];
-                (c.p3[0] - c.p0[0]) * (c.p3[1] - c.p0[1]) < 0.0
+                let (a, b) = (r.points[0], r.points[r.points.len() - 1]);
+                (b[0] - a[0]) * (b[1] - a[1]) < 0.0
             })
             .collect();
         assert!(dirs.iter().any(|&x| x) && dirs.iter().any(|&x| !x));
@@ -313,17 +325,19 @@ mod tests {
         let dark = Tone {
             map: GrayF::from_fn(100, 40, |x, y| light.map.get(x, y) * 0.8),
             unit: 1.0,
+            face_width: 500.0,
         };
         let (a, b) = (
             hatch(&light, 100, 40, &params()),
             hatch(&dark, 100, 40, &params()),
         );
         for r in &a {
-            let mid = r.cubics[r.cubics.len() / 2].eval(0.5);
+            let (x, y) = (r.points[0], r.points[r.points.len() - 1]);
+            let mid = [(x[0] + y[0]) / 2.0, (x[1] + y[1]) / 2.0];
             let found = b.iter().any(|s| {
                 s.level == r.level
-                    && s.cubics.iter().any(|c| {
-                        let (p, q) = (c.p0, c.p3);
+                    && s.points.windows(2).any(|c| {
+                        let (p, q) = (c[0], c[1]);
                         let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
                         let t = ((mid[0] - p[0]) * dx + (mid[1] - p[1]) * dy) / (dx * dx + dy * dy);
                         let e = [p[0] + t * dx - mid[0], p[1] + t * dy - mid[1]];
@@ -343,23 +357,23 @@ mod tests {
         let tone = Tone {
             map: GrayF::from_fn(10, 10, |_, _| 0.1),
             unit: 5.0,
+            face_width: 500.0,
         };
         let runs = hatch(&tone, 50, 50, &p);
         assert!(!runs.is_empty());
         for r in &runs {
-            for c in &r.cubics {
-                for q in [c.p0, c.p3] {
-                    assert!(
-                        (-0.6..=50.6).contains(&q[0]) && (-0.6..=50.6).contains(&q[1]),
-                        "{q:?}"
-                    );
-                }
+            for q in &r.points {
+                assert!(
+                    (-0.6..=50.6).contains(&q[0]) && (-0.6..=50.6).contains(&q[1]),
+                    "{q:?}"
+                );
             }
         }
         assert!(hatch(
             &Tone {
                 map: GrayF::new(0, 0),
-                unit: 1.0
+                unit: 1.0,
+                face_width: 500.0,
             },
             50,
             50,
@@ -367,5 +381,20 @@ mod tests {
         )
         .is_empty());
         assert!(hatch(&tone, 0, 0, &p).is_empty());
+    }
+
+    #[test]
+    fn a_small_face_gets_finer_hatching_but_never_thin_lines() {
+        let tone = |face_width| Tone {
+            map: GrayF::new(1, 1),
+            unit: 1.0,
+            face_width,
+        };
+        assert_eq!(tone(600.0).hatch_scale(1.5), 1.0);
+        assert!((tone(200.0).hatch_scale(1.5) - 0.8).abs() < 1e-6);
+        // 1.5 px lines go no thinner than MIN_WIDTH.
+        assert!((tone(50.0).hatch_scale(1.5) * 1.5 - MIN_WIDTH).abs() < 1e-6);
+        // A style that asks for thin lines keeps them (scale 1 at most).
+        assert_eq!(tone(50.0).hatch_scale(0.5), 1.0);
     }
 }

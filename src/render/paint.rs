@@ -22,10 +22,57 @@ fn build_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
     pb.finish()
 }
 
-/// Renders the `view` of a drawing (a region in photo pixels and a zoom);
-/// `None` when the output would be too large for tiny-skia. Cost:
-/// O(output pixels + path segments).
+/// Outputs of at most this many pixels are drawn at twice their size and
+/// reduced (16 Mpx: a 64 MB canvas at twice the size); larger ones at their
+/// size.
+const SUPERSAMPLED_PIXELS: u64 = 16 << 20;
+
+/// Renders the `view` of a drawing (a region in photo pixels and a zoom),
+/// for a portrait: drawn at twice the size and each 2×2 block averaged, so
+/// thin lines get the coverage they have (tiny-skia's anti-aliasing alone
+/// gives a line under a pixel wide a third less ink and some wider ones
+/// more, where librsvg and Chromium give what the geometry says, and
+/// hatching's tone is nothing but that coverage); outputs over 16 Mpx are
+/// drawn at their size. `None` when the output would be too large for
+/// tiny-skia. Cost: O(4 × output pixels + path segments).
 pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
+    let (w, h) = view.output_size();
+    if w as u64 * h as u64 > SUPERSAMPLED_PIXELS {
+        return render_frame(drawing, view);
+    }
+    let big = render_frame(
+        drawing,
+        View {
+            zoom: 2.0 * view.zoom,
+            ..view
+        },
+    )?;
+    let mut out = Pixmap::new(w, h)?;
+    let (src, bw) = (big.data(), big.width() as usize);
+    let dst = out.data_mut();
+    for y in 0..h as usize {
+        for x in 0..w as usize {
+            for c in 0..4 {
+                let at = |dx: usize, dy: usize| {
+                    let (sx, sy) = (
+                        (2 * x + dx).min(bw - 1),
+                        (2 * y + dy).min(big.height() as usize - 1),
+                    );
+                    src[(sy * bw + sx) * 4 + c] as u32
+                };
+                let sum = at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1);
+                dst[(y * w as usize + x) * 4 + c] = ((sum + 2) / 4) as u8;
+            }
+        }
+    }
+    Some(out)
+}
+
+/// Renders the `view` of a drawing at its size, one sample per pixel as
+/// tiny-skia anti-aliases: for animation frames, where speed matters more
+/// than the last grey level of a hairline. `None` when the output would be
+/// too large for tiny-skia. Cost: O(output pixels + path segments).
+pub fn render_frame(drawing: &Drawing, view: View) -> Option<Pixmap> {
     let (w, h) = view.output_size();
     let mut pixmap = Pixmap::new(w, h)?;
     let [r, g, b] = drawing.paper;

@@ -78,7 +78,7 @@ pub fn pen_lines(scene: &Scene, style: &Style) -> Vec<Pen> {
     }
     if let (true, Some(tone)) = (style.hatch.draw, &scene.tone) {
         for run in hatch(tone, scene.width, scene.height, &hatch_params(style)) {
-            add(rgb(style.hatch.color), flatten(&run.cubics, false));
+            add(rgb(style.hatch.color), run.points);
         }
     }
     if style.detail.dots != crate::style::Dots::None {

@@ -525,6 +525,7 @@ pub(crate) fn hatch_params(style: &Style) -> HatchParams {
         wobble: h.wobble,
         gamma: h.gamma,
         min_length: 2.0 * h.width,
+        line_width: h.width,
     }
 }
 
@@ -537,22 +538,28 @@ fn hatch_layer(scene: &Scene, style: &Style) -> Option<Layer> {
     let h = &style.hatch;
     let tone = scene.tone.as_ref().filter(|_| h.draw)?;
     let runs = hatch(tone, scene.width, scene.height, &hatch_params(style));
+    let width = h.width * tone.hatch_scale(h.width);
     let (paths, paint) = if h.taper > 0.0 {
         let paths = runs
             .iter()
             .filter_map(|run| {
                 let taper = (h.taper / run.length.max(1e-3)).min(0.5);
-                tapered_outline(&run.cubics, |_, _| h.width, taper, [true; 2])
+                let cubics: Vec<Cubic> = run
+                    .points
+                    .windows(2)
+                    .map(|w| Cubic::line(w[0], w[1]))
+                    .collect();
+                tapered_outline(&cubics, |_, _| width, taper, [true; 2])
             })
             .collect();
         (paths, Paint::Fill { even_odd: false })
     } else {
         let paths = runs
             .iter()
-            .filter_map(|run| SubPath::from_cubics(&run.cubics, false))
+            .filter_map(|run| SubPath::from_points(&run.points, false))
             .collect();
         let paint = Paint::Stroke {
-            width: h.width,
+            width,
             cap: LineCap::Round,
             join: LineJoin::Round,
         };

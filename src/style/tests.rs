@@ -125,7 +125,7 @@ fn one_key_over_pen_and_ink_changes_only_that_key() {
     // And in the written-out form exactly one line differs.
     let (a, b) = (pen.to_toml(), style.to_toml());
     let diff: Vec<_> = a.lines().zip(b.lines()).filter(|(x, y)| x != y).collect();
-    assert_eq!(diff, [("spacing = 4.0", "spacing = 5.0")]);
+    assert_eq!(diff, [("spacing = 6.2", "spacing = 5.0")]);
 }
 
 #[test]
