@@ -50,6 +50,24 @@ fn write_diff(dir: &Path, a: &[u8], b: &[u8], w: u32, h: u32) -> PathBuf {
     p
 }
 
+/// Averages each 2×2 block of an RGBA image of size (2w, 2h), rounding as
+/// the PNG writer does.
+fn reduce_2x2(big: &[u8], w: u32, h: u32) -> Vec<u8> {
+    let (w, h) = (w as usize, h as usize);
+    let mut out = vec![0u8; w * h * 4];
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..4 {
+                let at =
+                    |dx: usize, dy: usize| big[((2 * y + dy) * 2 * w + 2 * x + dx) * 4 + c] as u32;
+                let sum = at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1);
+                out[(y * w + x) * 4 + c] = ((sum + 2) / 4) as u8;
+            }
+        }
+    }
+    out
+}
+
 #[test]
 fn svg_and_raster_renderers_agree() {
     let dir = scratch("agree");
@@ -77,13 +95,17 @@ fn svg_and_raster_renderers_agree() {
                 (size.width().round() as u32, size.height().round() as u32),
                 (w, h)
             );
-            let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h).unwrap();
+            // Our PNG is drawn at twice its size and reduced 2×2, so thin
+            // lines keep their coverage; resvg draws the SVG the same way,
+            // which makes this a test of the geometry, not of two
+            // anti-aliasing rules (the browser tests compare those).
+            let mut pixmap = resvg::tiny_skia::Pixmap::new(2 * w, 2 * h).unwrap();
             resvg::render(
                 &tree,
-                resvg::tiny_skia::Transform::default(),
+                resvg::tiny_skia::Transform::from_scale(2.0, 2.0),
                 &mut pixmap.as_mut(),
             );
-            let theirs = pixmap.data();
+            let theirs = &reduce_2x2(pixmap.data(), w, h);
             let total = (w * h) as usize;
             let close = ours
                 .as_raw()
