@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod animation;
 pub mod art;
 mod error;
 pub mod face;
@@ -24,4 +25,6 @@ pub mod scene;
 pub mod stroke_morph;
 pub mod style;
 
+pub use animation::{Animation, AnimationError, AnimationOptions, MorphMode, Shade};
 pub use error::{Error, Limit, SvgLimit};
+pub use portrait::Portrait;

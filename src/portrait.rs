@@ -31,6 +31,131 @@ use crate::render::styling::style_scene;
 use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
 use crate::style::{BaseMode, Dots, Style};
 
+/// A photo (or line art) ready to be drawn: its luma, where its face is,
+/// and whether it is line art. The front door of the library for one
+/// portrait; [`crate::Animation`] morphs several.
+///
+/// ```
+/// use linemorph::{style::Style, Portrait};
+/// let photo = image::RgbImage::from_pixel(64, 64, image::Rgb([200, 180, 160]));
+/// let portrait = Portrait::from_photo(&photo);
+/// let svg = portrait.svg(&Style::default());
+/// assert!(svg.starts_with("<svg"));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Portrait {
+    luma: GrayImage,
+    layout: Layout,
+    art: bool,
+}
+
+impl Portrait {
+    /// A photo: its BT.601 luma, the face found by the detector (or a
+    /// centred box when none is found), the eye windows refined. Cost: the
+    /// face detector, O(pixels) at several scales.
+    pub fn from_photo(rgb: &image::RgbImage) -> Portrait {
+        let luma = crate::raster::luma::luma(rgb);
+        let (w, h) = luma.dimensions();
+        let face =
+            crate::face::detect_face(&luma).unwrap_or_else(|| crate::face::centred_box(w, h));
+        Portrait::with_face(luma, face)
+    }
+
+    /// A photo's luma with its face box given (photo pixels); the windows
+    /// are laid out from it and the eyes refined. A box that does not fit
+    /// is clipped to the photo.
+    pub fn with_face(luma: GrayImage, face: Rect) -> Portrait {
+        let (w, h) = luma.dimensions();
+        let face = face.expanded(0.0, w, h);
+        let layout = crate::face::refine_eyes(&crate::face::layout_from_face(face, w, h), &luma);
+        Portrait {
+            luma,
+            layout,
+            art: false,
+        }
+    }
+
+    /// A photo's luma with a full layout (face box and windows), used as
+    /// it is.
+    pub fn with_layout(luma: GrayImage, layout: Layout) -> Portrait {
+        Portrait {
+            luma,
+            layout,
+            art: false,
+        }
+    }
+
+    /// Line art rendered on white (its luma): its ink is the drawing, and
+    /// `face` (photo pixels) is where the face is, for aligning it with
+    /// others in an animation.
+    pub fn line_art(luma: GrayImage, face: Rect) -> Portrait {
+        let (w, h) = luma.dimensions();
+        Portrait {
+            layout: crate::face::layout_from_face(face.expanded(0.0, w, h), w, h),
+            luma,
+            art: true,
+        }
+    }
+
+    /// Width and height, pixels.
+    pub fn size(&self) -> (u32, u32) {
+        self.luma.dimensions()
+    }
+
+    /// The face box and windows.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The luma it is drawn from.
+    pub fn luma(&self) -> &GrayImage {
+        &self.luma
+    }
+
+    /// Whether it is line art (drawn as it is, not analysed as a photo).
+    pub fn is_line_art(&self) -> bool {
+        self.art
+    }
+
+    /// The unstyled vector portrait for `style`, photo pixels: the analysis
+    /// the style needs, the record filtered at the style's level of detail,
+    /// fitted. Cost: the analysis, about O(pixels) (see [`analyze`]).
+    pub fn scene(&self, style: &Style) -> Scene {
+        if self.art {
+            return line_art_scene(&self.luma, style);
+        }
+        let opts = AnalysisOptions::default().for_style(style);
+        let analysis = analyze(&self.luma, &self.layout, &opts);
+        let lod = style_lod(self.layout.face.w as f32, style);
+        let rec = styled_record(&analysis, &lod, style);
+        portrait_scene(&analysis, &rec, &lod, style)
+    }
+
+    /// The styled drawing, photo pixels. Cost: [`scene`](Self::scene) and
+    /// styling.
+    pub fn drawing(&self, style: &Style) -> Drawing {
+        style_scene(&self.scene(style), style)
+    }
+
+    /// The portrait as an SVG document at the photo's size.
+    pub fn svg(&self, style: &Style) -> String {
+        let (w, h) = self.size();
+        crate::render::svg::to_svg(&self.drawing(style), crate::render::View::whole(w, h))
+    }
+
+    /// The portrait as an RGB raster at the photo's size (drawn at twice the
+    /// size and reduced, as [`crate::render::paint::render_drawing`] does).
+    /// `None` when the canvas would be too large to allocate.
+    pub fn raster(&self, style: &Style) -> Option<image::RgbImage> {
+        let (w, h) = self.size();
+        let pixmap = crate::render::paint::render_drawing(
+            &self.drawing(style),
+            crate::render::View::whole(w, h),
+        )?;
+        Some(crate::render::paint::to_rgb(&pixmap))
+    }
+}
+
 /// Where the Otsu histogram comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ThresholdSource {

@@ -2,7 +2,7 @@
 //! fitted to the tracked lines, dots, and the two-tone regions traced into
 //! closed Bézier paths.
 
-use crate::face::WindowName;
+use crate::face::{Similarity, WindowName};
 use crate::lines::bezier::{Cubic, Point};
 use crate::lines::coherent::{band_strength, split_ink, LineLayer};
 use crate::lines::fit::{fit, Fit, FitParams};
@@ -87,6 +87,61 @@ pub struct Scene {
     pub solids: Vec<Region>,
     /// The photo's tone, for a style that hatches it.
     pub tone: Option<Tone>,
+}
+
+impl Scene {
+    /// This scene carried by the similarity `m` into a `width × height`
+    /// frame: every sample, curve, dot and solid moved and scaled, lengths
+    /// and dot radii scaled, the tone resampled. The drawing is the same
+    /// drawing, only placed elsewhere: a morph's end frame is B's portrait
+    /// as analysed on B's own photo. Cost: linear in the scene.
+    pub fn transformed(&self, m: &Similarity, width: u32, height: u32) -> Scene {
+        let pts = |v: &[Point]| v.iter().map(|&p| m.apply(p)).collect::<Vec<_>>();
+        let fit = |f: &Fit| Fit {
+            segments: f
+                .segments
+                .iter()
+                .map(|c| Cubic {
+                    p0: m.apply(c.p0),
+                    p1: m.apply(c.p1),
+                    p2: m.apply(c.p2),
+                    p3: m.apply(c.p3),
+                })
+                .collect(),
+            structure: f.structure.clone(),
+        };
+        let region = |r: &Region| Region {
+            samples: pts(&r.samples),
+            fit: fit(&r.fit),
+            ..r.clone()
+        };
+        Scene {
+            width,
+            height,
+            regions: self.regions.iter().map(region).collect(),
+            strokes: self
+                .strokes
+                .iter()
+                .map(|s| Stroke {
+                    length: s.length * m.scale,
+                    samples: pts(&s.samples),
+                    fit: fit(&s.fit),
+                    ..s.clone()
+                })
+                .collect(),
+            dots: self
+                .dots
+                .iter()
+                .map(|d| SceneDot {
+                    at: m.apply(d.at),
+                    r: d.r * m.scale,
+                    ..*d
+                })
+                .collect(),
+            solids: self.solids.iter().map(region).collect(),
+            tone: self.tone.as_ref().map(|t| t.transformed(m, width, height)),
+        }
+    }
 }
 
 /// Fits every line of `rec` (already filtered by level of detail) into a

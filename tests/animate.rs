@@ -365,3 +365,299 @@ fn animated_svg_is_a_fraction_of_the_gif() {
         assert!(ratio <= most, "{style}: SVG/GIF = {ratio:.3}");
     }
 }
+
+/// A GIF's frames as shown: each frame's rectangle drawn over the last,
+/// transparent pixels left as they were; grey levels of the palette.
+fn gif_shown(path: &std::path::Path) -> Vec<image::GrayImage> {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::Indexed);
+    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap();
+    let pal = d.global_palette().unwrap().to_vec();
+    let (w, h) = (d.width() as usize, d.height() as usize);
+    let mut canvas = vec![0u8; w * h];
+    let mut out = Vec::new();
+    while let Some(f) = d.read_next_frame().unwrap() {
+        for (i, &v) in f.buffer.iter().enumerate() {
+            let (x, y) = (
+                f.left as usize + i % f.width as usize,
+                f.top as usize + i / f.width as usize,
+            );
+            if Some(v) != f.transparent {
+                canvas[y * w + x] = v;
+            }
+        }
+        out.push(image::GrayImage::from_fn(w as u32, h as u32, |x, y| {
+            image::Luma([pal[3 * canvas[y as usize * w + x as usize] as usize]])
+        }));
+    }
+    out
+}
+
+/// The last frame is B's portrait, drawn on B's own photo and carried into
+/// A's frame by the face boxes' similarity: it equals that portrait pixel
+/// for pixel, and nothing is drawn outside where B's photo lands.
+#[test]
+fn the_last_frame_is_b_aligned_and_nothing_outside_it() {
+    use linemorph::face::Similarity;
+    use linemorph::render::paint::{render_frame, to_rgb};
+    use linemorph::render::styling::style_scene;
+    use linemorph::render::View;
+    let dir = scratch("ends");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let folder = dir.join("f/");
+    ok(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("-k"),
+        os("3"),
+        os("-s"),
+        os("line-drawing"),
+        os("-o"),
+        folder.as_os_str(),
+    ]);
+    let read = |p: &std::path::Path| image::open(p).unwrap().to_rgb8();
+    let pa = linemorph::Portrait::from_photo(&read(&a));
+    let pb = linemorph::Portrait::from_photo(&read(&b));
+    let (w, h) = pa.size();
+    let m = Similarity::between(pb.layout().face, pa.layout().face);
+    assert!(
+        (m.scale - 1.0).abs() > 0.05,
+        "the pair needs aligning: scale {}",
+        m.scale
+    );
+    let style = linemorph::style::Style::default();
+    let expect_b = to_rgb(
+        &render_frame(
+            &style_scene(&pb.scene(&style).transformed(&m, w, h), &style),
+            View::whole(w, h),
+        )
+        .unwrap(),
+    );
+    let expect_a = to_rgb(&render_frame(&pa.drawing(&style), View::whole(w, h)).unwrap());
+    let last = read(&folder.join("frame_003.png"));
+    assert!(last == expect_b, "the last frame is B's aligned portrait");
+    assert!(
+        read(&folder.join("frame_000.png")) == expect_a,
+        "the first is A's"
+    );
+    // Where B's photo lands in A's frame; ink only inside it.
+    let [x0, y0, x1, y1] = m.frame(pb.size().0, pb.size().1);
+    let mut outside = 0;
+    for (x, y, p) in last.enumerate_pixels() {
+        let (fx, fy) = (x as f32 + 0.5, y as f32 + 0.5);
+        let inside = fx >= x0 - 1.0 && fx <= x1 + 1.0 && fy >= y0 - 1.0 && fy <= y1 + 1.0;
+        if !inside && p.0[0] < 250 {
+            outside += 1;
+        }
+    }
+    assert!(
+        x0 > 0.0 || y0 > 0.0 || x1 < w as f32 || y1 < h as f32,
+        "B lands inside A's frame"
+    );
+    assert_eq!(outside, 0, "ink outside B's photo");
+}
+
+/// Three keyframes: the animation goes A → B → A, the legs meet exactly at
+/// B, and it ends where it started; the GIF shows the same frames as the
+/// PNG folder; the player marks the keyframes.
+#[test]
+fn keyframes_meet_exactly_and_every_output_has_them() {
+    let dir = scratch("keys");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let args = |out: &std::path::Path| {
+        vec![
+            os("animate").to_owned(),
+            a.clone().into_os_string(),
+            b.clone().into_os_string(),
+            a.clone().into_os_string(),
+            os("-k").to_owned(),
+            os("4").to_owned(),
+            os("-o").to_owned(),
+            out.as_os_str().to_owned(),
+        ]
+    };
+    let folder = dir.join("f/");
+    let o = ok(&args(&folder));
+    assert!(
+        o.stderr.is_empty(),
+        "no progress bar off a terminal: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let frame = |i: usize| {
+        image::open(folder.join(format!("frame_{i:03}.png")))
+            .unwrap()
+            .to_rgb8()
+    };
+    assert_eq!(std::fs::read_dir(&folder).unwrap().count(), 9);
+    assert!(frame(0) == frame(8), "A → B → A ends at A");
+    assert!(frame(0) != frame(4));
+    // The leg into B and the leg out of it meet at B's portrait.
+    let single = dir.join("ab/");
+    ok(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("-k"),
+        os("4"),
+        os("-o"),
+        single.as_os_str(),
+    ]);
+    let b_end = image::open(single.join("frame_004.png")).unwrap().to_rgb8();
+    assert!(frame(4) == b_end, "the keyframe is B's portrait");
+
+    let gif = dir.join("k.gif");
+    ok(&args(&gif));
+    let shown = gif_shown(&gif);
+    assert_eq!(shown.len(), 9);
+    for (i, g) in shown.iter().enumerate() {
+        // The GIF's 16 grey levels against the frame's own.
+        let f = frame(i);
+        let far = g
+            .pixels()
+            .zip(f.pixels())
+            .filter(|(p, q)| p.0[0].abs_diff(q.0[0]) > 16)
+            .count();
+        assert!(
+            far * 1000 < f.len() / 3,
+            "GIF frame {i}: {far} pixels differ"
+        );
+    }
+
+    let svg = dir.join("k.svg");
+    ok(&args(&svg));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text.matches("<g id=\"leg").count(), 2, "two legs");
+    assert!(text.contains("keyTimes="));
+    let first = render_svg(&text);
+    let static_a = dir.join("a.svg");
+    ok(&[
+        os("portrait"),
+        a.as_os_str(),
+        os("-o"),
+        static_a.as_os_str(),
+    ]);
+    let fa = agreement(
+        &first,
+        &render_svg(&std::fs::read_to_string(&static_a).unwrap()),
+    );
+    assert!(fa >= 0.97, "a static renderer shows A: {fa}");
+
+    let html = dir.join("k.html");
+    ok(&args(&html));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("<datalist id=\"keys\">"));
+    assert_eq!(
+        page.matches("<option value=").count(),
+        3,
+        "three keyframe marks"
+    );
+    assert!(
+        page.contains("data-leg=\"0.267\""),
+        "two legs of 4 steps at 30 fps"
+    );
+}
+
+/// Frames are rendered in parallel, but the output does not depend on the
+/// number of threads.
+#[test]
+fn outputs_do_not_depend_on_the_thread_count() {
+    let dir = scratch("threads");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let mut outs = Vec::new();
+    for threads in ["1", "2", "3"] {
+        let out = dir.join(format!("t{threads}.gif"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_linemorph"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                os("animate"),
+                a.as_os_str(),
+                b.as_os_str(),
+                os("-k"),
+                os("7"),
+                os("-o"),
+                out.as_os_str(),
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        outs.push(std::fs::read(&out).unwrap());
+    }
+    assert!(outs[0] == outs[1] && outs[1] == outs[2]);
+}
+
+/// `linemorph morph`: two line images morphed directly. In pixel mode the
+/// ends are the two images' ink exactly; images of two sizes are refused.
+#[test]
+fn morph_two_line_images() {
+    let dir = scratch("morph");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let (la, lb) = (dir.join("a.png"), dir.join("b.png"));
+    ok(&[os("portrait"), a.as_os_str(), os("-o"), la.as_os_str()]);
+    ok(&[os("portrait"), b.as_os_str(), os("-o"), lb.as_os_str()]);
+    let gif = dir.join("m.gif");
+    ok(&[
+        os("morph"),
+        la.as_os_str(),
+        lb.as_os_str(),
+        os("--mode"),
+        os("pixels"),
+        os("--shade"),
+        os("bilevel"),
+        os("-k"),
+        os("4"),
+        os("--quiet"),
+        os("-o"),
+        gif.as_os_str(),
+    ]);
+    let shown = gif_shown(&gif);
+    assert_eq!(shown.len(), 5);
+    let dark = |g: &image::GrayImage| {
+        Bitmap::from_fn(g.width() as usize, g.height() as usize, |x, y| {
+            g.get_pixel(x as u32, y as u32).0[0] < 128
+        })
+    };
+    let line = |p: &std::path::Path| dark(&image::open(p).unwrap().to_luma8());
+    assert_eq!(dark(&shown[0]), line(&la), "S_0 is A's ink");
+    assert_eq!(dark(&shown[4]), line(&lb), "S_k is B's ink");
+    // As strokes, to an animated SVG.
+    let svg = dir.join("m.svg");
+    ok(&[
+        os("morph"),
+        la.as_os_str(),
+        lb.as_os_str(),
+        os("-o"),
+        svg.as_os_str(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("attributeName=\"d\""));
+    // Two sizes: a clear refusal.
+    let small = dir.join("small.png");
+    image::GrayImage::from_pixel(40, 36, image::Luma([0]))
+        .save(&small)
+        .unwrap();
+    let o = linemorph(&[
+        os("morph"),
+        la.as_os_str(),
+        small.as_os_str(),
+        os("-o"),
+        svg.as_os_str(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("same size") && err.contains("40×36"), "{err}");
+    // A blank image has nothing to morph.
+    let blank = dir.join("blank.png");
+    image::GrayImage::from_pixel(640, 360, image::Luma([255]))
+        .save(&blank)
+        .unwrap();
+    let o = linemorph(&[
+        os("morph"),
+        la.as_os_str(),
+        blank.as_os_str(),
+        os("-o"),
+        svg.as_os_str(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("blank.png: has no ink"));
+}

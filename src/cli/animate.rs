@@ -1,39 +1,27 @@
-//! `linemorph animate`: two photos of one face, morphed with no control
-//! points, as animated SVG, animated GIF or a folder of PNG frames.
+//! `linemorph animate` (photos of one face, two or more expressions) and
+//! `linemorph morph` (two line images, morphed directly as in the paper):
+//! arguments, progress and files. The animation itself is
+//! [`linemorph::Animation`].
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
-use linemorph::face::{align_to, is_aligned, layout_from_face, refine_eyes, Outside};
-use linemorph::morph::{correspondences, frame_bilevel, frame_grey};
-use linemorph::portrait::{
-    analyze, fit_params, line_art_scene, portrait_scene, style_lod, styled_record, AnalysisOptions,
-};
+use linemorph::morph::Correspondences;
 use linemorph::raster::dt::Metric;
-use linemorph::raster::luma::luma;
-use linemorph::raster::{Bitmap, GrayF};
-use linemorph::render::drawing::Drawing;
-use linemorph::render::gif::{GifSink, Repeat};
+use linemorph::raster::Bitmap;
 use linemorph::render::html::player_html;
-use linemorph::render::paint::{render_frame, to_rgb};
-use linemorph::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
-use linemorph::render::styling::style_scene;
-use linemorph::render::View;
-use linemorph::scene::Scene;
-use linemorph::stroke_morph::{lerp_scene, morph_scenes, Counts, RegionMotion, ScenePair};
-use linemorph::style::{BaseMode, Style};
+use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
+use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Portrait, Shade};
 
-use super::input::{load_with, LimitArgs, LoadedPhoto, PhotoArgs};
-use super::output::{check_distinct, check_not_input, png_bytes, AtomicFile, FrameFolder, Staged};
+use super::input::{load, LimitArgs, LoadedPhoto, PhotoArgs};
+use super::output::{check_distinct, check_not_input, AtomicFile, FrameFolder, Staged};
+use super::progress::Progress;
 use super::style::load_style;
 use super::CliError;
 
-/// The largest `-k`: 1000 in-betweens are over half a minute at 30 fps.
-pub const MAX_K: usize = 1000;
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Mode {
+enum ModeArg {
     /// Strokes stay curves while they move (vector).
     Strokes,
     /// Every ink pixel moves alone, as in the paper (raster only).
@@ -41,7 +29,7 @@ enum Mode {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Shade {
+enum ShadeArg {
     /// Each moving pixel lands on the nearest pixel: black on white.
     Bilevel,
     /// Each moving pixel is splatted with bilinear coverage: anti-aliased.
@@ -62,20 +50,21 @@ enum MetricArg {
     Linf,
 }
 
-/// Arguments of `linemorph animate`.
-#[derive(Args, Debug)]
-pub struct AnimateArgs {
-    /// The first photo (expression A), or a line drawing (SVG).
-    a: PathBuf,
-    /// The second photo (expression B) of the same person, or a line drawing (SVG).
-    b: PathBuf,
+/// What `animate` and `morph` share: the output and how the morph plays.
+#[derive(Args, Debug, Clone)]
+pub struct MorphFlags {
     /// Output: OUT.svg (animated SVG), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Style: a built-in name or a style file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
+    #[arg(
+        short = 's',
+        long,
+        value_name = "NAME|FILE",
+        default_value = "line-drawing"
+    )]
     style: String,
-    /// Number of steps from A to B (k + 1 frames).
+    /// Number of steps from one keyframe to the next (k + 1 frames for two).
     #[arg(short = 'k', long = "steps", value_name = "K", default_value_t = 60)]
     k: usize,
     /// Frames per second.
@@ -86,44 +75,68 @@ pub struct AnimateArgs {
     repeat: RepeatArg,
     /// Morph strokes as curves, or every ink pixel on its own.
     #[arg(long, value_enum, default_value = "strokes")]
-    mode: Mode,
+    mode: ModeArg,
     /// Shading of pixel-mode frames.
     #[arg(long, value_enum, default_value = "grey")]
-    shade: Shade,
+    shade: ShadeArg,
     /// The metric of "nearest".
     #[arg(long, value_enum, default_value = "l2")]
     metric: MetricArg,
     /// Cross-fade: A's strokes fade out while B's fade in.
     #[arg(long)]
     crossfade: bool,
-    /// Keep B as it is, even when its face box is not where A's is.
+    /// Also write the pixel correspondences as JSON (an array, one per leg, for more than two keyframes).
+    #[arg(long, value_name = "PAIRS.json")]
+    correspondences: Option<PathBuf>,
+}
+
+/// Arguments of `linemorph animate`.
+#[derive(Args, Debug)]
+pub struct AnimateArgs {
+    /// Photos of one face in play order (expressions A, B, C, …), or line drawings (SVG).
+    #[arg(value_name = "PHOTO", num_args = 2.., required = true)]
+    inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    flags: MorphFlags,
+    /// Keep every photo as it is, even when its face box is not where the first one's is.
     #[arg(long)]
     no_align: bool,
     #[command(flatten)]
     limits: LimitArgs,
-    /// Also write the pixel correspondences as JSON.
-    #[arg(long, value_name = "PAIRS.json")]
-    correspondences: Option<PathBuf>,
+}
+
+/// Arguments of `linemorph morph`.
+#[derive(Args, Debug)]
+pub struct MorphArgs {
+    /// The first line image: PNG (a pixel darker than mid-grey is ink) or SVG line art.
+    a: PathBuf,
+    /// The second line image, the same size.
+    b: PathBuf,
+    #[command(flatten)]
+    flags: MorphFlags,
+    #[command(flatten)]
+    limits: LimitArgs,
 }
 
 impl AnimateArgs {
     /// The defaults of `linemorph animate A B -o OUTPUT`.
     pub fn defaults(a: PathBuf, b: PathBuf, output: PathBuf) -> Self {
         AnimateArgs {
-            a,
-            b,
-            output,
-            style: "line-drawing".into(),
-            k: 60,
-            fps: 30.0,
-            repeat: RepeatArg::Loop,
-            mode: Mode::Strokes,
-            shade: Shade::Grey,
-            metric: MetricArg::L2,
-            crossfade: false,
+            inputs: vec![a, b],
+            flags: MorphFlags {
+                output,
+                style: "line-drawing".into(),
+                k: 60,
+                fps: 30.0,
+                repeat: RepeatArg::Loop,
+                mode: ModeArg::Strokes,
+                shade: ShadeArg::Grey,
+                metric: MetricArg::L2,
+                crossfade: false,
+                correspondences: None,
+            },
             no_align: false,
             limits: LimitArgs::default(),
-            correspondences: None,
         }
     }
 }
@@ -141,7 +154,12 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
     if s.ends_with('/') || path.is_dir() {
         return Ok(Kind::Frames);
     }
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("svg") => Ok(Kind::Svg),
         Some("gif") => Ok(Kind::Gif),
         Some("html" | "htm") => Ok(Kind::Html),
@@ -152,430 +170,307 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
     }
 }
 
-/// B brought into A's frame unless the two are already aligned.
-fn aligned(a: &LoadedPhoto, b: LoadedPhoto) -> LoadedPhoto {
-    let (aw, ah) = a.rgb.dimensions();
-    if is_aligned((aw, ah), a.layout.face, b.rgb.dimensions(), b.layout.face) {
-        return b;
-    }
-    // Line art is read on white paper, so that is what surrounds it.
-    let outside = if b.art {
-        Outside::Paper([255, 255, 255])
-    } else {
-        Outside::Mirror
-    };
-    let (rgb, face) = align_to(&b.rgb, b.layout.face, a.layout.face, aw, ah, outside);
-    let y = luma(&rgb);
-    let layout = refine_eyes(&layout_from_face(face, aw, ah), &y);
-    LoadedPhoto {
-        rgb,
-        luma: y,
-        layout,
-        art: b.art,
-    }
-}
-
-fn scene_of(photo: &LoadedPhoto, style: &Style) -> Scene {
-    if photo.art {
-        return line_art_scene(&photo.luma, style);
-    }
-    let opts = AnalysisOptions::default().for_style(style);
-    let analysis = analyze(&photo.luma, &photo.layout, &opts);
-    let lod = style_lod(photo.layout.face.w as f32, style);
-    let rec = styled_record(&analysis, &lod, style);
-    portrait_scene(&analysis, &rec, &lod, style)
-}
-
-/// Which items of one kind a part of the animation takes.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Side {
-    None,
-    A,
-    B,
-    All,
-}
-
-/// A scene pair restricted to some of its strokes, regions, dots and
-/// solids.
-fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Side) -> ScenePair {
-    let n = pair.from_a;
-    fn keep<T: Clone>(v: &[T], n: usize, side: Side) -> Vec<T> {
-        let n = n.min(v.len());
-        match side {
-            Side::None => Vec::new(),
-            Side::A => v[..n].to_vec(),
-            Side::B => v[n..].to_vec(),
-            Side::All => v.to_vec(),
+impl MorphFlags {
+    /// The animation options these flags describe, checked for range
+    /// before any input is read.
+    fn options(&self, inputs: &[PathBuf]) -> Result<(Kind, AnimationOptions), CliError> {
+        let kind = output_kind(&self.output)?;
+        if self.k == 0 || self.k > linemorph::animation::MAX_STEPS {
+            return Err(CliError::usage(format!(
+                "-k must be within 1..={}, got {}",
+                linemorph::animation::MAX_STEPS,
+                self.k
+            )));
         }
-    }
-    // The tones go with the solids: each portrait's hatching stays where it
-    // is and cross-fades with its solid areas.
-    let tone = match solids {
-        Side::A => pair.start.tone.clone(),
-        Side::B => pair.end.tone.clone(),
-        Side::None | Side::All => None,
-    };
-    let pick = |s: &Scene| Scene {
-        width: s.width,
-        height: s.height,
-        strokes: keep(&s.strokes, n.strokes, strokes),
-        regions: keep(&s.regions, n.regions, regions),
-        dots: keep(&s.dots, n.dots, dots),
-        solids: keep(&s.solids, n.solids, solids),
-        tone: tone.clone(),
-    };
-    let count = |side: Side, n: usize| {
-        if side == Side::B || side == Side::None {
-            0
-        } else {
-            n
+        if !(self.fps > 0.0 && self.fps <= 100.0) {
+            return Err(CliError::usage(format!(
+                "--fps must be within (0, 100], got {}",
+                self.fps
+            )));
         }
-    };
-    ScenePair {
-        start: pick(&pair.start),
-        end: pick(&pair.end),
-        from_a: Counts {
-            strokes: count(strokes, n.strokes),
-            regions: count(regions, n.regions),
-            dots: count(dots, n.dots),
-            solids: count(solids, n.solids),
-        },
-    }
-}
-
-/// The parts of the animation, drawn in order, with their cross-fades: the
-/// whole morph, with the line layer's solid areas (and the regions, when
-/// they fade) of A fading out and B's fading in under the moving strokes;
-/// or, with `--crossfade`, A's half fading out and B's fading in.
-fn parts(
-    pair: &ScenePair,
-    motion: RegionMotion,
-    crossfade: bool,
-) -> Vec<(ScenePair, Option<(f32, f32)>)> {
-    use Side::*;
-    if crossfade {
-        return vec![
-            (subset(pair, A, A, A, A), Some((1.0, 0.0))),
-            (subset(pair, B, B, B, B), Some((0.0, 1.0))),
-        ];
-    }
-    let (fading, moving) = if motion == RegionMotion::Fade {
-        ((A, B), None)
-    } else {
-        ((None, None), All)
-    };
-    let mut out = vec![
-        (subset(pair, None, fading.0, None, A), Some((1.0, 0.0))),
-        (subset(pair, None, fading.1, None, B), Some((0.0, 1.0))),
-        (subset(pair, All, moving, All, None), Option::None),
-    ];
-    // A part with nothing in it draws nothing: leave it out.
-    out.retain(|(p, _)| {
-        let s = &p.start;
-        !(s.strokes.is_empty()
-            && s.regions.is_empty()
-            && s.dots.is_empty()
-            && s.solids.is_empty()
-            && s.tone.is_none())
-    });
-    if out.is_empty() {
-        out.push((pair.clone(), Option::None));
-    }
-    out
-}
-
-/// The frame parameters `t` in play order: 0..=k, then back for ping-pong.
-fn frame_ts(k: usize, repeat: RepeatArg) -> Vec<f32> {
-    let mut ts: Vec<f32> = (0..=k).map(|i| i as f32 / k as f32).collect();
-    if repeat == RepeatArg::Pingpong {
-        ts.extend((1..k).rev().map(|i| i as f32 / k as f32));
-    }
-    ts
-}
-
-fn with_opacity(mut d: Drawing, f: f32) -> Drawing {
-    for l in &mut d.layers {
-        for it in &mut l.items {
-            it.opacity *= f;
+        if matches!(kind, Kind::Svg | Kind::Html) && self.mode == ModeArg::Pixels {
+            return Err(CliError::usage(
+                "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG".into(),
+            ));
         }
+        let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        check_not_input(&self.output, &ins)?;
+        if let Some(c) = &self.correspondences {
+            check_not_input(c, &ins)?;
+            check_distinct(&[&self.output, c])?;
+        }
+        let opts = AnimationOptions {
+            steps: self.k,
+            fps: self.fps,
+            repeat: match self.repeat {
+                RepeatArg::Once => RepeatMode::Once,
+                RepeatArg::Loop => RepeatMode::Loop,
+                RepeatArg::Pingpong => RepeatMode::PingPong,
+            },
+            mode: match (self.mode, self.shade) {
+                (ModeArg::Strokes, _) => MorphMode::Strokes,
+                (ModeArg::Pixels, ShadeArg::Bilevel) => MorphMode::Pixels(Shade::Bilevel),
+                (ModeArg::Pixels, ShadeArg::Grey) => MorphMode::Pixels(Shade::Grey),
+            },
+            metric: match self.metric {
+                MetricArg::L2 => Metric::L2,
+                MetricArg::L1 => Metric::L1,
+                MetricArg::Linf => Metric::Linf,
+            },
+            crossfade: self.crossfade,
+            pixel_pairs: self.correspondences.is_some(),
+        };
+        Ok((kind, opts))
     }
-    d
 }
 
-/// The styled drawings of frame `t`, one per part, with the parts'
-/// cross-fade opacities applied.
-fn frame_drawings(
-    parts: &[(ScenePair, Option<(f32, f32)>)],
-    style: &Style,
-    t: f32,
-) -> Vec<Drawing> {
-    parts
-        .iter()
-        .map(|(p, fade)| {
-            let d = style_scene(&lerp_scene(p, t), style);
-            match fade {
-                Some((o0, o1)) => with_opacity(d, o0 + t * (o1 - o0)),
-                None => d,
+/// The library's refusal, blamed on the input it is about.
+fn animation_error(e: AnimationError, inputs: &[PathBuf]) -> CliError {
+    match &e {
+        AnimationError::NoInk(i) | AnimationError::SizeMismatch { index: i, .. } => {
+            match inputs.get(*i) {
+                Some(p) => CliError::io(p, e.to_string()),
+                None => CliError::internal(e.to_string()),
             }
-        })
-        .collect()
-}
-
-/// Renders drawings over each other (the paper of the first).
-fn render_frames(drawings: &[Drawing], w: u32, h: u32) -> Result<image::RgbImage, CliError> {
-    let mut merged = drawings[0].clone();
-    for d in &drawings[1..] {
-        merged.layers.extend(d.layers.iter().cloned());
+        }
+        AnimationError::BadSteps(_) | AnimationError::BadFps(_) | AnimationError::NoVector => {
+            CliError::usage(e.to_string())
+        }
+        _ => CliError::internal(e.to_string()),
     }
-    let pixmap = render_frame(&merged, View::whole(w, h))
-        .ok_or_else(|| CliError::internal("cannot render a frame".into()))?;
-    Ok(to_rgb(&pixmap))
 }
 
-/// Ink coverage of an RGB frame, 0 on paper and 1 on full ink.
-fn coverage(img: &image::RgbImage, paper: [u8; 3], ink: [u8; 3]) -> GrayF {
-    let lum = |c: [u8; 3]| 0.299 * c[0] as f32 + 0.587 * c[1] as f32 + 0.114 * c[2] as f32;
-    let (lp, li) = (lum(paper), lum(ink));
-    let span = if (lp - li).abs() < 1.0 { 1.0 } else { lp - li };
-    GrayF::from_fn(img.width() as usize, img.height() as usize, |x, y| {
-        ((lp - lum(img.get_pixel(x as u32, y as u32).0)) / span).clamp(0.0, 1.0)
-    })
-}
-
-fn grey_to_rgb(g: &GrayF, paper: [u8; 3], ink: [u8; 3]) -> image::RgbImage {
-    image::RgbImage::from_fn(g.width() as u32, g.height() as u32, |x, y| {
-        let c = g.get(x as usize, y as usize).clamp(0.0, 1.0);
-        image::Rgb(
-            [0, 1, 2]
-                .map(|i| (paper[i] as f32 + c * (ink[i] as f32 - paper[i] as f32)).round() as u8),
-        )
-    })
+fn portrait_of(p: LoadedPhoto) -> Portrait {
+    if p.art {
+        Portrait::line_art(p.luma, p.layout.face)
+    } else {
+        Portrait::with_layout(p.luma, p.layout)
+    }
 }
 
 /// Runs `linemorph animate`.
-pub fn run(a: AnimateArgs) -> Result<(), CliError> {
-    let kind = output_kind(&a.output)?;
-    if a.k == 0 || a.k > MAX_K {
-        return Err(CliError::usage(format!(
-            "-k must be within 1..={MAX_K}, got {}",
-            a.k
-        )));
+pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
+    let (kind, opts) = a.flags.options(&a.inputs)?;
+    let style = load_style(&a.flags.style)?;
+    let progress = Progress::new(!quiet, a.inputs.len() as u64, "reading");
+    let limits = a.limits.input_limits();
+    let mut portraits = Vec::with_capacity(a.inputs.len());
+    for (i, path) in a.inputs.iter().enumerate() {
+        let photo = load(&PhotoArgs {
+            limits,
+            ..PhotoArgs::plain(path.clone())
+        })?;
+        portraits.push(portrait_of(photo));
+        progress.set(i + 1);
     }
-    if !(a.fps > 0.0 && a.fps <= 100.0) {
-        return Err(CliError::usage(format!(
-            "--fps must be within (0, 100], got {}",
-            a.fps
-        )));
-    }
-    if matches!(kind, Kind::Svg | Kind::Html) && a.mode == Mode::Pixels {
-        return Err(CliError::usage(
-            "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG".into(),
-        ));
-    }
-    check_not_input(&a.output, &[a.a.as_path(), a.b.as_path()])?;
-    if let Some(c) = &a.correspondences {
-        check_not_input(c, &[a.a.as_path(), a.b.as_path()])?;
-        check_distinct(&[&a.output, c])?;
-    }
-    let style = load_style(&a.style)?;
-    let load = |photo: &Path| {
-        let args = PhotoArgs {
-            photo: photo.to_path_buf(),
-            face: None,
-            regions: None,
-        };
-        load_with(&args, a.limits.input_limits())
-    };
-    let (pa, pb) = (load(&a.a)?, load(&a.b)?);
-    let pb = if a.no_align {
-        if pb.rgb.dimensions() != pa.rgb.dimensions() {
+    if a.no_align {
+        let first = portraits[0].size();
+        if let Some((i, p)) = portraits
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.size() != first)
+        {
             return Err(CliError::usage(format!(
-                "with --no-align both photos must have the same size; A is {}×{}, B is {}×{}",
-                pa.rgb.width(),
-                pa.rgb.height(),
-                pb.rgb.width(),
-                pb.rgb.height()
+                "with --no-align all photos must have the same size; {} is {}×{}, {} is {}×{}",
+                a.inputs[0].display(),
+                first.0,
+                first.1,
+                a.inputs[i].display(),
+                p.size().0,
+                p.size().1
             )));
         }
-        pb
-    } else {
-        aligned(&pa, pb)
-    };
-    let (w, h) = pa.rgb.dimensions();
-    let metric = match a.metric {
-        MetricArg::L2 => Metric::L2,
-        MetricArg::L1 => Metric::L1,
-        MetricArg::Linf => Metric::Linf,
-    };
-    let (sa, sb) = (scene_of(&pa, &style), scene_of(&pb, &style));
-    let paper = [
-        style.paper.color.r,
-        style.paper.color.g,
-        style.paper.color.b,
-    ];
-    let ink = [
-        style.detail.color.r,
-        style.detail.color.g,
-        style.detail.color.b,
-    ];
-    let morph_err = |e: linemorph::morph::MorphError| CliError::io(&a.b, e.to_string());
-
-    // Pixel correspondences between the two portraits' ink, as drawn.
-    let needs_pixels = a.mode == Mode::Pixels || a.correspondences.is_some();
-    let pixel_corr = if needs_pixels {
-        let ink_of = |s: &Scene| -> Result<Bitmap, CliError> {
-            let img = render_frames(&[style_scene(s, &style)], w, h)?;
-            let cov = coverage(&img, paper, ink);
-            Ok(Bitmap::from_fn(w as usize, h as usize, |x, y| {
-                cov.get(x, y) >= 0.5
-            }))
-        };
-        let c = correspondences(&ink_of(&sa)?, &ink_of(&sb)?, metric).map_err(morph_err)?;
-        Some(c)
-    } else {
-        None
-    };
-
-    // The correspondences are written beside the animation and renamed into
-    // place with it.
-    let mut staged = Staged::default();
-    if let (Some(path), Some(c)) = (&a.correspondences, &pixel_corr) {
-        staged.add(path, c.to_json().as_bytes())?;
     }
+    progress.restart(1, "analysing");
+    let anim = Animation::from_portraits(&portraits, &style, opts, !a.no_align)
+        .map_err(|e| animation_error(e, &a.inputs))?;
+    write_animation(&anim, kind, &a.flags, &a.inputs, &progress)
+}
 
-    let ts = frame_ts(a.k, a.repeat);
-    let timing = Timing {
-        seconds: a.k as f32 / a.fps,
-        repeat: match a.repeat {
-            RepeatArg::Once => RepeatMode::Once,
-            RepeatArg::Loop => RepeatMode::Loop,
-            RepeatArg::Pingpong => RepeatMode::PingPong,
-        },
-    };
-    let params = fit_params(&style);
-    let motion = match style.base.mode {
-        BaseMode::Outline | BaseMode::None => RegionMotion::Move,
-        BaseMode::Fill | BaseMode::Hatch => RegionMotion::Fade,
-    };
-    let parts = if a.mode == Mode::Strokes {
-        parts(
-            &morph_scenes(&sa, &sb, metric, &params, motion).map_err(morph_err)?,
-            motion,
-            a.crossfade,
-        )
+/// Reads a line image as ink: SVG line art rendered on white (ink where at
+/// least a quarter covered), or a raster (ink darker than mid-grey).
+fn line_image(path: &Path, limits: &LimitArgs) -> Result<Bitmap, CliError> {
+    let photo = load(&PhotoArgs {
+        limits: limits.input_limits(),
+        ..PhotoArgs::plain(path.to_path_buf())
+    })?;
+    let threshold = if photo.art {
+        linemorph::portrait::ART_THRESHOLD
     } else {
-        Vec::new()
+        127
     };
-    // One frame as RGB, by the chosen mode.
-    let frame = |t: f32| -> Result<image::RgbImage, CliError> {
-        match &pixel_corr {
-            Some(c) if a.mode == Mode::Pixels => {
-                let i = (t * a.k as f32).round() as usize;
-                Ok(match a.shade {
-                    Shade::Bilevel => {
-                        let b = frame_bilevel(c, i, a.k);
-                        grey_to_rgb(
-                            &GrayF::from_fn(b.width(), b.height(), |x, y| {
-                                if b.get(x, y) {
-                                    1.0
-                                } else {
-                                    0.0
-                                }
-                            }),
-                            paper,
-                            ink,
-                        )
-                    }
-                    Shade::Grey => grey_to_rgb(&frame_grey(c, i, a.k), paper, ink),
-                })
-            }
-            _ => render_frames(&frame_drawings(&parts, &style, t), w, h),
-        }
-    };
+    let (w, h) = photo.luma.dimensions();
+    let ink = Bitmap::from_fn(w as usize, h as usize, |x, y| {
+        photo.luma.get_pixel(x as u32, y as u32).0[0] <= threshold
+    });
+    if ink.count_ink() == 0 {
+        return Err(CliError::io(
+            path,
+            "has no ink (no pixel darker than mid-grey); give a line drawing, dark lines on a light ground".into(),
+        ));
+    }
+    Ok(ink)
+}
 
+/// Runs `linemorph morph`.
+pub fn run_morph(a: MorphArgs, quiet: bool) -> Result<(), CliError> {
+    let inputs = [a.a.clone(), a.b.clone()];
+    let (kind, opts) = a.flags.options(&inputs)?;
+    let style = load_style(&a.flags.style)?;
+    let progress = Progress::new(!quiet, 2, "reading");
+    let ia = line_image(&a.a, &a.limits)?;
+    progress.set(1);
+    let ib = line_image(&a.b, &a.limits)?;
+    progress.set(2);
+    if (ia.width(), ia.height()) != (ib.width(), ib.height()) {
+        return Err(CliError::usage(format!(
+            "the two line images must have the same size; {} is {}×{}, {} is {}×{}",
+            a.a.display(),
+            ia.width(),
+            ia.height(),
+            a.b.display(),
+            ib.width(),
+            ib.height()
+        )));
+    }
+    progress.restart(1, "tracing");
+    let anim =
+        Animation::from_ink(vec![ia, ib], &style, opts).map_err(|e| animation_error(e, &inputs))?;
+    write_animation(&anim, kind, &a.flags, &inputs, &progress)
+}
+
+fn correspondences_json(all: &[&Correspondences]) -> String {
+    match all {
+        [one] => one.to_json(),
+        many => format!(
+            "[{}]",
+            many.iter()
+                .map(|c| c.to_json())
+                .collect::<Vec<_>>()
+                .join(",")
+        ),
+    }
+}
+
+/// Writes the animation where the flags say, with its correspondences
+/// beside it; all outputs or none.
+fn write_animation(
+    anim: &Animation,
+    kind: Kind,
+    flags: &MorphFlags,
+    inputs: &[PathBuf],
+    progress: &Progress,
+) -> Result<(), CliError> {
+    let internal = |e: AnimationError| CliError::internal(e.to_string());
+    let mut staged = Staged::default();
+    if let Some(path) = &flags.correspondences {
+        staged.add(
+            path,
+            correspondences_json(&anim.correspondences()).as_bytes(),
+        )?;
+    }
+    let frames = anim.frame_count();
     match kind {
-        Kind::Svg | Kind::Html => {
-            let styled: Vec<MorphPart> = parts
-                .iter()
-                .map(|(p, fade)| {
-                    (
-                        style_scene(&p.start, &style),
-                        style_scene(&p.end, &style),
-                        *fade,
-                    )
-                })
-                .collect();
-            let text = if kind == Kind::Svg {
-                animated_svg(&styled, timing)
-            } else {
-                // The player drives a ping-pong animation with its own clock
-                // and shows once, loop or ping-pong from it.
-                let svg = animated_svg(
-                    &styled,
-                    Timing {
-                        repeat: RepeatMode::PingPong,
-                        ..timing
-                    },
-                );
-                let repeat = match a.repeat {
-                    RepeatArg::Once => "once",
-                    RepeatArg::Loop => "loop",
-                    RepeatArg::Pingpong => "pingpong",
-                };
-                let name = |p: &Path| {
-                    p.file_name()
-                        .map(|n| n.to_string_lossy().into_owned())
-                        .unwrap_or_default()
-                };
-                let title = format!("{} → {}", name(&a.a), name(&a.b));
-                player_html(&title, &svg, timing.seconds, repeat)
+        Kind::Svg => {
+            let text = anim.svg().map_err(internal)?;
+            staged.add(&flags.output, text.as_bytes())?;
+        }
+        Kind::Html => {
+            // The player drives a ping-pong animation with its own clock and
+            // shows once, loop or ping-pong from it.
+            let legs = anim.styled_legs().map_err(internal)?;
+            let timing = anim.timing();
+            let svg = animated_svg(
+                &legs,
+                Timing {
+                    repeat: RepeatMode::PingPong,
+                    ..timing
+                },
+            );
+            let repeat = match flags.repeat {
+                RepeatArg::Once => "once",
+                RepeatArg::Loop => "loop",
+                RepeatArg::Pingpong => "pingpong",
             };
-            staged.add(&a.output, text.as_bytes())?;
+            let name = |p: &Path| {
+                p.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            };
+            let title = inputs
+                .iter()
+                .map(|p| name(p))
+                .collect::<Vec<_>>()
+                .join(" → ");
+            let n = legs.len() as f32;
+            let marks: Vec<f32> = (0..=legs.len()).map(|i| i as f32 / n).collect();
+            let text = player_html(&title, &svg, timing.seconds * n, repeat, &marks);
+            staged.add(&flags.output, text.as_bytes())?;
         }
         Kind::Gif => {
-            let gw = u16::try_from(w)
-                .map_err(|_| CliError::usage("the photo is too wide for a GIF".into()))?;
-            let gh = u16::try_from(h)
-                .map_err(|_| CliError::usage("the photo is too tall for a GIF".into()))?;
-            let repeat = if a.repeat == RepeatArg::Once {
-                Repeat::Once
-            } else {
-                Repeat::Loop
-            };
-            let mut file = AtomicFile::create(&a.output)?;
-            let gif_err =
-                |e: linemorph::render::gif::GifError| CliError::io(&a.output, e.to_string());
-            {
-                let mut sink = GifSink::new(
-                    std::io::BufWriter::new(file.file()),
-                    gw,
-                    gh,
-                    paper,
-                    ink,
-                    a.fps,
-                    repeat,
-                )
-                .map_err(gif_err)?;
-                for &t in &ts {
-                    sink.push_coverage(&coverage(&frame(t)?, paper, ink))
-                        .map_err(gif_err)?;
-                }
-                let mut out = sink.finish().map_err(gif_err)?;
-                std::io::Write::flush(&mut out)
-                    .map_err(|e| CliError::io(&a.output, format!("cannot write: {e}")))?;
-            }
+            progress.restart(frames as u64, "frames");
+            let mut file = AtomicFile::create(&flags.output)?;
+            let out = anim
+                .gif(std::io::BufWriter::new(file.file()), &mut |i| {
+                    progress.set(i)
+                })
+                .map_err(|e| match e {
+                    AnimationError::Gif(g) => CliError::io(&flags.output, g.to_string()),
+                    e => CliError::usage_at(&flags.output, e.to_string()),
+                })?;
+            out.into_inner()
+                .map_err(|e| CliError::io(&flags.output, format!("cannot write: {}", e.error())))?;
             staged.add_file(file);
         }
         Kind::Frames => {
-            let folder = FrameFolder::create(&a.output)?;
-            let digits = (ts.len().saturating_sub(1)).to_string().len().max(3);
-            for (i, &t) in ts.iter().enumerate() {
-                folder.write(&format!("frame_{i:0digits$}.png"), &png_bytes(&frame(t)?)?)?;
-            }
+            progress.restart(frames as u64, "frames");
+            let folder = FrameFolder::create(&flags.output)?;
+            let digits = (frames.saturating_sub(1)).to_string().len().max(3);
+            anim.for_each_frame(
+                |_, pixmap, png: &mut Vec<u8>| {
+                    png.clear();
+                    let rgb: Vec<u8> = pixmap
+                        .data()
+                        .chunks_exact(4)
+                        .flat_map(|p| [p[0], p[1], p[2]])
+                        .collect();
+                    let enc = image::codecs::png::PngEncoder::new_with_quality(
+                        &mut *png,
+                        image::codecs::png::CompressionType::Fast,
+                        image::codecs::png::FilterType::Adaptive,
+                    );
+                    // An in-memory encode of a valid buffer does not fail;
+                    // if it did, the empty file is caught below.
+                    let _ = image::ImageEncoder::write_image(
+                        enc,
+                        &rgb,
+                        pixmap.width(),
+                        pixmap.height(),
+                        image::ExtendedColorType::Rgb8,
+                    );
+                },
+                |i, png| {
+                    if png.is_empty() {
+                        return Err(CliError::internal(format!(
+                            "cannot encode frame {i} as PNG"
+                        )));
+                    }
+                    folder.write(&format!("frame_{i:0digits$}.png"), png)?;
+                    progress.set(i + 1);
+                    Ok(())
+                },
+            )?;
             // A folder cannot be staged like a file: the frames go into
             // place first, then the correspondences.
             folder.commit()?;
         }
     }
+    progress.finish();
     staged.commit()
+}
+
+impl From<AnimationError> for CliError {
+    fn from(e: AnimationError) -> Self {
+        CliError::internal(e.to_string())
+    }
 }

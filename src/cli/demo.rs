@@ -36,7 +36,7 @@ pub struct DemoArgs {
 }
 
 /// Runs `linemorph demo`.
-pub fn run(a: DemoArgs) -> Result<(), CliError> {
+pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
     let entries = std::fs::read_dir(&a.samples).map_err(|e| {
         CliError::io(
             &a.samples,
@@ -70,11 +70,7 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let photo = load(&PhotoArgs {
-            photo: path.clone(),
-            face: None,
-            regions: None,
-        })?;
+        let photo = load(&PhotoArgs::plain(path.clone()))?;
         let (w, h) = photo.rgb.dimensions();
         let out = |name: String| a.out.join(name);
         let overlay = regions_overlay(&photo.rgb, &photo.layout);
@@ -129,11 +125,7 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
     if let Some(stem) = photos.last().and_then(|p| p.file_stem()) {
         let stem = stem.to_string_lossy();
         let svg = a.out.join(format!("{stem}.line-drawing.svg"));
-        let art = load(&PhotoArgs {
-            photo: svg.clone(),
-            face: None,
-            regions: None,
-        })?;
+        let art = load(&PhotoArgs::plain(svg.clone()))?;
         let style = builtin("pen-and-ink")
             .ok_or_else(|| CliError::internal("built-in style pen-and-ink is missing".into()))?;
         let drawing = style_scene(&line_art_scene(&art.luma, &style), &style);
@@ -154,7 +146,10 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
         for ext in ["svg", "gif"] {
             let start = Instant::now();
             let out = a.out.join(format!("morph.{ext}"));
-            super::animate::run(AnimateArgs::defaults(ma.clone(), mb.clone(), out.clone()))?;
+            super::animate::run(
+                AnimateArgs::defaults(ma.clone(), mb.clone(), out.clone()),
+                quiet,
+            )?;
             let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
             println!(
                 "morph {} -> {}: {} ({} bytes, {:.2} s)",

@@ -3,7 +3,6 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use clap::{Args, ValueEnum};
 use image::{GrayImage, RgbImage};
@@ -33,9 +32,7 @@ pub enum ThresholdFrom {
 ///
 /// On the command line it also takes the input limits ([`LimitArgs`]:
 /// `--max-pixels`, `--max-side`, `--max-alloc` and the `--max-svg-*`
-/// flags); they are not fields, so a
-/// command can still build `PhotoArgs { photo, face: None, regions: None }`
-/// itself. Parsing them records them for [`load`] (see [`current_limits`]).
+/// flags), which [`load`] reads under.
 #[derive(Debug, Clone)]
 pub struct PhotoArgs {
     /// The photograph (JPEG or PNG), or SVG line art.
@@ -44,6 +41,20 @@ pub struct PhotoArgs {
     pub face: Option<Rect>,
     /// The five windows from a JSON file (as written by `linemorph regions --json`).
     pub regions: Option<PathBuf>,
+    /// The limits it is read under.
+    pub limits: InputLimits,
+}
+
+impl PhotoArgs {
+    /// A photo read under the default limits, its face found by detection.
+    pub fn plain(photo: PathBuf) -> Self {
+        PhotoArgs {
+            photo,
+            face: None,
+            regions: None,
+            limits: InputLimits::default(),
+        }
+    }
 }
 
 /// What `PhotoArgs` reads from the command line: its fields and the limits.
@@ -68,11 +79,11 @@ impl clap::FromArgMatches for PhotoArgs {
 
     fn from_arg_matches_mut(m: &mut clap::ArgMatches) -> Result<Self, clap::Error> {
         let f = PhotoFlags::from_arg_matches_mut(m)?;
-        set_limits(f.limits.input_limits());
         Ok(PhotoArgs {
             photo: f.photo,
             face: f.face,
             regions: f.regions,
+            limits: f.limits.input_limits(),
         })
     }
 
@@ -158,6 +169,9 @@ pub struct InputLimits {
     pub decode: DecodeLimits,
     /// SVG documents.
     pub svg: SvgLimits,
+    /// Whether they come from the command line's flags, so a message can
+    /// name the flag that raises one.
+    pub from_flags: bool,
 }
 
 impl LimitArgs {
@@ -174,30 +188,9 @@ impl LimitArgs {
                 max_nodes: self.max_svg_nodes,
                 max_depth: self.max_svg_depth,
             },
+            from_flags: true,
         }
     }
-}
-
-/// The limits given on the command line, if a command took them.
-static LIMITS: Mutex<Option<InputLimits>> = Mutex::new(None);
-
-fn set_limits(l: InputLimits) {
-    *LIMITS.lock().unwrap_or_else(|e| e.into_inner()) = Some(l);
-}
-
-/// The input limits in force: those of the command line when the command
-/// takes them (`portrait`, `regions`, `edges`), else the defaults.
-pub fn current_limits() -> InputLimits {
-    LIMITS
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .unwrap_or_default()
-}
-
-/// Whether the limit flags were on this command's line, so a message can
-/// name them.
-fn limits_are_flags() -> bool {
-    LIMITS.lock().unwrap_or_else(|e| e.into_inner()).is_some()
 }
 
 /// Settings of the two-tone illustration and of the detail-line analysis.
@@ -335,12 +328,6 @@ fn is_svg_name(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
 }
 
-/// Reads and decodes a photo file under the limits in force.
-#[allow(dead_code)] // for a command that needs the photo without its layout
-pub fn read_photo(path: &Path) -> Result<RgbImage, CliError> {
-    read_input(path, current_limits()).map(|(rgb, _)| rgb)
-}
-
 /// Reads an input file: a photo (JPEG, PNG), or SVG line art (by its `.svg`
 /// name or its content) rendered on white. A file larger than its limit is
 /// refused without being read whole; a photo's decoder limits are checked
@@ -367,7 +354,7 @@ pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), 
         .read_to_end(&mut bytes)
         .map_err(cannot)?;
     let flag_hint = |flag: &str| {
-        if limits_are_flags() {
+        if limits.from_flags {
             format!(" (raise it with {flag})")
         } else {
             String::new()
@@ -430,12 +417,12 @@ fn size_hint(e: &linemorph::Error, flag_hint: &dyn Fn(&str) -> String) -> String
 /// Reads the photo and resolves its layout: `--regions`, else `--face`,
 /// else automatic detection, else (with a warning) a centred box.
 pub fn load(args: &PhotoArgs) -> Result<LoadedPhoto, CliError> {
-    load_with(args, current_limits())
+    load_with(args, args.limits)
 }
 
 /// [`load`] under the given input limits. Line art with no face found
 /// takes the whole drawing as its face box, without a warning.
-pub fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, CliError> {
+fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, CliError> {
     let (rgb, art) = read_input(&args.photo, limits)?;
     let luma = luma(&rgb);
     let (w, h) = rgb.dimensions();
@@ -466,7 +453,7 @@ pub fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, C
                     "linemorph: {}: no face found; using a centred box (give --face X,Y,W,H or --regions FILE to place it)",
                     args.photo.display()
                 );
-                centred_box(w, h)
+                linemorph::face::centred_box(w, h)
             }),
         };
         refine_eyes(&layout_from_face(face, w, h), &luma)
@@ -477,17 +464,6 @@ pub fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, C
         layout,
         art,
     })
-}
-
-/// The fallback face box: a centred square of 60 % of the shorter side.
-fn centred_box(w: u32, h: u32) -> Rect {
-    let side = (w.min(h) as f32 * 0.6).round() as u32;
-    Rect {
-        x: (w - side) / 2,
-        y: (h - side) / 2,
-        w: side.max(1),
-        h: side.max(1),
-    }
 }
 
 impl AnalysisArgs {

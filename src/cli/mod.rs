@@ -8,6 +8,7 @@ pub mod input;
 pub mod output;
 pub mod portrait;
 pub mod preview;
+pub mod progress;
 pub mod regions;
 pub mod style;
 
@@ -81,6 +82,9 @@ impl fmt::Display for CliError {
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bar (it is drawn only when stderr is a terminal anyway).
+    #[arg(short, long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -91,8 +95,10 @@ enum Command {
     Regions(regions::RegionsArgs),
     /// Contact sheet of one window and what each edge operator finds in it.
     Edges(edges::EdgesArgs),
-    /// Morph between two portraits of one face (animated SVG, GIF or PNG frames).
+    /// Morph through portraits of one face, two or more expressions (animated SVG, GIF, player or PNG frames).
     Animate(animate::AnimateArgs),
+    /// Morph two line images directly (PNG or SVG line art of one size), by pixels or by strokes.
+    Morph(animate::MorphArgs),
     /// List, check and preview style files.
     Style(style::StyleArgs),
     /// Render every bundled sample into a folder, in every built-in style.
@@ -106,9 +112,10 @@ impl Cli {
             Command::Portrait(a) => portrait::run(a),
             Command::Regions(a) => regions::run(a),
             Command::Edges(a) => edges::run(a),
-            Command::Animate(a) => animate::run(a),
+            Command::Animate(a) => animate::run(a, self.quiet),
+            Command::Morph(a) => animate::run_morph(a, self.quiet),
             Command::Style(a) => style::run(a),
-            Command::Demo(a) => demo::run(a),
+            Command::Demo(a) => demo::run(a, self.quiet),
         }
     }
 }

@@ -41,11 +41,7 @@ pub fn run(a: PreviewArgs) -> Result<(), CliError> {
         &[photo_path.as_path(), std::path::Path::new(&a.style)],
     )?;
     let style = load_style(&a.style)?;
-    let photo = load(&PhotoArgs {
-        photo: photo_path,
-        face: None,
-        regions: None,
-    })?;
+    let photo = load(&PhotoArgs::plain(photo_path))?;
     let (w, h) = photo.rgb.dimensions();
     let face = photo.layout.face.expanded(0.3, w, h);
     let zoom = VIEW_HEIGHT / face.h as f32;

@@ -9,7 +9,7 @@ mod detect;
 mod layout;
 mod regions;
 
-pub use align::{align_to, is_aligned, Outside};
+pub use align::{is_aligned, Similarity};
 pub use detect::detect_face;
 pub use layout::{layout_from_face, refine_eyes};
 pub use regions::{parse_regions, regions_json};
@@ -65,6 +65,18 @@ impl Rect {
 
 /// A rectangle from float coordinates, rounded and clipped to the image;
 /// at least 1×1 when the image is non-empty.
+/// The box assumed when no face is found: a centred square of 60 % of the
+/// shorter side.
+pub fn centred_box(w: u32, h: u32) -> Rect {
+    let side = (w.min(h) as f32 * 0.6).round() as u32;
+    Rect {
+        x: (w - side.min(w)) / 2,
+        y: (h - side.min(h)) / 2,
+        w: side.max(1),
+        h: side.max(1),
+    }
+}
+
 pub(crate) fn rect_clipped(x: f32, y: f32, w: f32, h: f32, width: u32, height: u32) -> Rect {
     let x0 = x.round().clamp(0.0, width.saturating_sub(1) as f32) as u32;
     let y0 = y.round().clamp(0.0, height.saturating_sub(1) as f32) as u32;

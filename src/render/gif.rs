@@ -14,18 +14,31 @@
 //! the point: a quantizer would be slower and would perturb the greys
 //! differently in every frame.
 //!
-//! Frames are encoded and written as they arrive ([`GifSink::push_coverage`]
-//! and [`GifSink::push_bitmap`]): memory is one frame's index buffer, never
-//! the whole animation. Each frame covers the whole canvas and replaces the
-//! previous one.
+//! Frames are encoded and written as they arrive ([`GifSink::push_coverage`],
+//! [`GifSink::push_bitmap`], [`GifSink::push_levels`]): memory is two
+//! frames' index buffers, never the whole animation. After the first, each
+//! frame is only the rectangle that changed since the previous one, drawn
+//! over it (disposal "keep"), with its unchanged pixels transparent: in a
+//! morph most of the canvas is still from frame to frame, and long runs of
+//! one index are what LZW compresses best, so this cuts the encoding work
+//! and the file together. [`encode_delta`] is the pure step, for callers
+//! that encode frames in parallel and push them in order with
+//! [`GifSink::push_encoded`].
 
-use std::borrow::Cow;
 use std::io::Write;
 
 use crate::raster::{Bitmap, GrayF};
 
 /// Number of grey levels between paper (index 0) and ink (index 15).
 pub const LEVELS: usize = 16;
+
+/// The palette index of "unchanged since the previous frame", after the
+/// grey levels.
+pub const TRANSPARENT: u8 = LEVELS as u8;
+
+/// Entries of the global colour table: the levels and the transparent
+/// index, rounded up to GIF's power of two.
+const TABLE: usize = 32;
 
 /// Whether the animation plays once or loops forever. A ping-pong animation
 /// is the caller's frame order (push the frames forwards then backwards).
@@ -177,6 +190,93 @@ pub struct GifSink<W: Write> {
     frames: usize,
     /// The index buffer, reused from frame to frame.
     buffer: Vec<u8>,
+    /// The last frame's indices (empty before the first).
+    previous: Vec<u8>,
+}
+
+/// One frame LZW-encoded by [`encode_delta`], ready for
+/// [`GifSink::push_encoded`].
+pub struct EncodedFrame(gif::Frame<'static>);
+
+/// The frame that turns `previous` (the last frame's level indices, or
+/// `None` for the first frame) into `current` (level indices
+/// `0..LEVELS`, row-major, `width × height`): the bounding rectangle of
+/// the pixels that changed, unchanged pixels in it [`TRANSPARENT`]; a
+/// single transparent pixel when nothing changed (a GIF frame carries the
+/// time). Pure, so frames can be encoded in parallel; levels above the
+/// last are clamped. Errors: [`GifError::BadSize`] if a buffer is not
+/// `width × height`. Cost: O(pixels) to compare, plus LZW over the
+/// rectangle.
+pub fn encode_delta(
+    previous: Option<&[u8]>,
+    current: &[u8],
+    width: u16,
+    height: u16,
+) -> Result<EncodedFrame, GifError> {
+    let (w, h) = (width as usize, height as usize);
+    let bad = || GifError::BadSize {
+        width: current.len(),
+        height: 1,
+    };
+    if current.len() != w * h || previous.is_some_and(|p| p.len() != w * h) || w * h == 0 {
+        return Err(bad());
+    }
+    let top = (LEVELS - 1) as u8;
+    let mut frame = match previous {
+        None => gif::Frame::from_indexed_pixels(
+            width,
+            height,
+            current.iter().map(|&v| v.min(top)).collect::<Vec<u8>>(),
+            None,
+        ),
+        Some(prev) => {
+            // The changed rows, then the changed columns within them.
+            let row = |y: usize| current[y * w..(y + 1) * w] != prev[y * w..(y + 1) * w];
+            match (0..h).find(|&y| row(y)) {
+                None => gif::Frame::from_indexed_pixels(1, 1, vec![TRANSPARENT], Some(TRANSPARENT)),
+                Some(y0) => {
+                    let y1 = (y0..h).rev().find(|&y| row(y)).unwrap_or(y0);
+                    let (mut x0, mut x1) = (w, 0);
+                    for y in y0..=y1 {
+                        let (c, p) = (&current[y * w..(y + 1) * w], &prev[y * w..(y + 1) * w]);
+                        if let Some(a) = (0..x0.min(w)).find(|&x| c[x] != p[x]) {
+                            x0 = a;
+                        }
+                        if let Some(b) = (x1..w).rev().find(|&x| c[x] != p[x]) {
+                            x1 = b;
+                        }
+                    }
+                    let (rw, rh) = (x1 + 1 - x0, y1 + 1 - y0);
+                    let mut px = Vec::with_capacity(rw * rh);
+                    for y in y0..=y1 {
+                        let (c, p) = (
+                            &current[y * w + x0..=y * w + x1],
+                            &prev[y * w + x0..=y * w + x1],
+                        );
+                        px.extend(c.iter().zip(p).map(|(&c, &p)| {
+                            if c == p {
+                                TRANSPARENT
+                            } else {
+                                c.min(top)
+                            }
+                        }));
+                    }
+                    let mut f = gif::Frame::from_indexed_pixels(
+                        rw as u16,
+                        rh as u16,
+                        px,
+                        Some(TRANSPARENT),
+                    );
+                    f.left = x0 as u16;
+                    f.top = y0 as u16;
+                    f
+                }
+            }
+        }
+    };
+    frame.dispose = gif::DisposalMethod::Keep;
+    frame.make_lzw_pre_encoded();
+    Ok(EncodedFrame(frame))
 }
 
 impl<W: Write> GifSink<W> {
@@ -203,7 +303,9 @@ impl<W: Write> GifSink<W> {
             inner: out,
             failed: false,
         };
-        let mut encoder = gif::Encoder::new(out, width, height, &palette(paper, ink))?;
+        let mut table = [0u8; 3 * TABLE];
+        table[..3 * LEVELS].copy_from_slice(&palette(paper, ink));
+        let mut encoder = gif::Encoder::new(out, width, height, &table)?;
         if repeat == Repeat::Loop {
             encoder.set_repeat(gif::Repeat::Infinite)?;
         }
@@ -214,6 +316,7 @@ impl<W: Write> GifSink<W> {
             delay,
             frames: 0,
             buffer: Vec::with_capacity(width as usize * height as usize),
+            previous: Vec::new(),
         })
     }
 
@@ -290,17 +393,43 @@ impl<W: Write> GifSink<W> {
     }
 
     /// Writes `indices` (exactly width × height, checked by the callers) as
-    /// the next frame and keeps the buffer for the next one.
+    /// the next frame, as the change from the previous one, and keeps both
+    /// buffers for the next.
     fn write(&mut self, indices: Vec<u8>) -> Result<(), GifError> {
-        let mut frame = gif::Frame::from_indexed_pixels(self.width, self.height, indices, None);
-        frame.delay = self.delay;
-        let result = self.encoder.write_frame(&frame);
-        if let Cow::Owned(v) = frame.buffer {
-            self.buffer = v;
+        let prev = (!self.previous.is_empty()).then_some(self.previous.as_slice());
+        let frame = encode_delta(prev, &indices, self.width, self.height)?;
+        self.buffer = std::mem::replace(&mut self.previous, indices);
+        self.push_encoded(frame)
+    }
+
+    /// Writes a frame made by [`encode_delta`] from the previous frame
+    /// pushed (or from nothing, for the first), with the animation's delay.
+    /// Frames must be pushed in the order they were encoded against each
+    /// other. Errors: [`GifError::Broken`] after a failed write,
+    /// [`GifError::Encode`] on a write failure now.
+    pub fn push_encoded(&mut self, frame: EncodedFrame) -> Result<(), GifError> {
+        if self.encoder.get_ref().failed {
+            return Err(GifError::Broken);
         }
-        result?;
+        let mut frame = frame.0;
+        frame.delay = self.delay;
+        self.encoder.write_lzw_pre_encoded_frame(&frame)?;
         self.frames += 1;
         Ok(())
+    }
+
+    /// Encodes and writes one frame of level indices (`0..LEVELS`, row
+    /// major; higher values are clamped to ink). Errors as
+    /// [`push_coverage`](Self::push_coverage).
+    pub fn push_levels(&mut self, levels: &[u8]) -> Result<(), GifError> {
+        if levels.len() != self.width as usize * self.height as usize {
+            return self.check(levels.len(), 1);
+        }
+        self.check(self.width as usize, self.height as usize)?;
+        let mut buf = std::mem::take(&mut self.buffer);
+        buf.clear();
+        buf.extend_from_slice(levels);
+        self.write(buf)
     }
 }
 
@@ -311,14 +440,32 @@ mod tests {
     const PAPER: [u8; 3] = [250, 245, 230];
     const INK: [u8; 3] = [20, 30, 60];
 
+    /// The frames as shown: each frame's rectangle drawn over the last,
+    /// its transparent pixels left as they were; full-canvas indices.
     fn decode(bytes: &[u8]) -> (gif::Repeat, Vec<gif::Frame<'static>>, Vec<u8>) {
         let mut opts = gif::DecodeOptions::new();
         opts.set_color_output(gif::ColorOutput::Indexed);
         let mut d = opts.read_info(bytes).unwrap();
         let pal = d.global_palette().unwrap().to_vec();
+        let (w, h) = (d.width() as usize, d.height() as usize);
+        let mut canvas = vec![0u8; w * h];
         let mut frames = Vec::new();
         while let Some(f) = d.read_next_frame().unwrap() {
-            frames.push(f.clone());
+            assert_eq!(f.dispose, gif::DisposalMethod::Keep);
+            for (i, &v) in f.buffer.iter().enumerate() {
+                let (x, y) = (
+                    f.left as usize + i % f.width as usize,
+                    f.top as usize + i / f.width as usize,
+                );
+                if Some(v) != f.transparent {
+                    canvas[y * w + x] = v;
+                }
+            }
+            let mut full = f.clone();
+            full.width = w as u16;
+            full.height = h as u16;
+            full.buffer = canvas.clone().into();
+            frames.push(full);
         }
         (d.repeat(), frames, pal)
     }
@@ -385,25 +532,46 @@ mod tests {
             sink.push_bitmap(f).unwrap();
         }
         let bytes = sink.finish().unwrap();
-        let mut opts = gif::DecodeOptions::new();
-        opts.set_color_output(gif::ColorOutput::RGBA);
-        let mut d = opts.read_info(&bytes[..]).unwrap();
+        let (repeat, shown, pal) = decode(&bytes);
         let mut n = 0;
-        while let Some(f) = d.read_next_frame().unwrap() {
+        for f in &shown {
             assert_eq!(f.delay, 2);
-            for (i, px) in f.buffer.chunks(4).enumerate() {
+            for (i, &ix) in f.buffer.iter().enumerate() {
                 let want = if frames[n].get(i % 4, i / 4) {
                     INK
                 } else {
                     PAPER
                 };
-                assert_eq!(px, [want[0], want[1], want[2], 255]);
+                assert_eq!(&pal[3 * ix as usize..3 * ix as usize + 3], want);
             }
             n += 1;
         }
         assert_eq!(n, 3);
         // No looping extension: plays once.
-        assert_eq!(d.repeat(), gif::Repeat::Finite(0));
+        assert_eq!(repeat, gif::Repeat::Finite(0));
+    }
+
+    #[test]
+    fn later_frames_are_the_changed_rectangle() {
+        let (w, h) = (20u16, 10u16);
+        let a = vec![0u8; 200];
+        let mut b = a.clone();
+        b[3 * 20 + 5] = 15;
+        b[6 * 20 + 9] = 7;
+        let f = encode_delta(Some(&a), &b, w, h).unwrap().0;
+        assert_eq!((f.left, f.top, f.width, f.height), (5, 3, 5, 4));
+        assert_eq!(f.transparent, Some(TRANSPARENT));
+        let same = encode_delta(Some(&b), &b, w, h).unwrap().0;
+        assert_eq!((same.width, same.height), (1, 1), "nothing changed");
+        assert!(encode_delta(Some(&a[..10]), &b, w, h).is_err());
+        // Played back, the frames are what was pushed.
+        let mut sink = GifSink::new(Vec::new(), w, h, PAPER, INK, 10.0, Repeat::Loop).unwrap();
+        for f in [&a, &b, &b, &a] {
+            sink.push_levels(f).unwrap();
+        }
+        let (_, shown, _) = decode(&sink.finish().unwrap());
+        let got: Vec<Vec<u8>> = shown.iter().map(|f| f.buffer.to_vec()).collect();
+        assert_eq!(got, vec![a.clone(), b.clone(), b.clone(), a.clone()]);
     }
 
     #[test]

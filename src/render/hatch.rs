@@ -16,6 +16,7 @@
 //!
 //! Pure geometry: a tone map in, cubic chains out.
 
+use crate::face::Similarity;
 use crate::lines::bezier::Point;
 use crate::raster::GrayF;
 
@@ -74,6 +75,39 @@ impl Tone {
         let top = g(x0, y0) + fx * (g(x1, y0) - g(x0, y0));
         let bot = g(x0, y1) + fx * (g(x1, y1) - g(x0, y1));
         top + fy * (bot - top)
+    }
+}
+
+impl Tone {
+    /// This tone carried by the similarity `m` into a `width × height`
+    /// frame: the map resampled (bilinear) on a grid scaled like the face,
+    /// so the hatching keeps its density on the face; cells that come from
+    /// outside the photo this tone was made from are paper (1), so nothing
+    /// is hatched there. Cost: O(cells of the new map).
+    pub fn transformed(&self, m: &Similarity, width: u32, height: u32) -> Tone {
+        let unit = (self.unit * m.scale).max(1e-3);
+        let (tw, th) = (
+            ((width as f32 / unit).round() as usize).clamp(1, 1 << 14),
+            ((height as f32 / unit).round() as usize).clamp(1, 1 << 14),
+        );
+        let unit = width.max(1) as f32 / tw as f32;
+        let (bw, bh) = (
+            self.map.width() as f32 * self.unit,
+            self.map.height() as f32 * self.unit,
+        );
+        let map = GrayF::from_fn(tw, th, |x, y| {
+            let b = m.invert([(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit]);
+            if b[0] < 0.0 || b[1] < 0.0 || b[0] >= bw || b[1] >= bh {
+                1.0
+            } else {
+                self.at(b)
+            }
+        });
+        Tone {
+            map,
+            unit,
+            face_width: self.face_width * m.scale,
+        }
     }
 }
 

@@ -75,6 +75,15 @@ pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
 pub fn render_frame(drawing: &Drawing, view: View) -> Option<Pixmap> {
     let (w, h) = view.output_size();
     let mut pixmap = Pixmap::new(w, h)?;
+    render_into(drawing, view, &mut pixmap);
+    Some(pixmap)
+}
+
+/// Renders like [`render_frame`] into `pixmap`, reusing its buffer: for
+/// animation frames drawn one after the other into the same canvas. The
+/// pixmap's size is the output's; the view is drawn from its top left.
+/// Cost: O(output pixels + path segments), no allocation of the canvas.
+pub fn render_into(drawing: &Drawing, view: View, pixmap: &mut Pixmap) {
     let [r, g, b] = drawing.paper;
     pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
     let transform = Transform::from_translate(-view.x, -view.y).post_scale(view.zoom, view.zoom);
@@ -117,7 +126,6 @@ pub fn render_frame(drawing: &Drawing, view: View) -> Option<Pixmap> {
             }
         }
     }
-    Some(pixmap)
 }
 
 /// A rendered pixmap as RGB (the paper is opaque, so premultiplied and

@@ -63,24 +63,140 @@ fn secs(v: f32) -> String {
     s
 }
 
+/// Where an animation element sits in the sequence: leg `leg` of `legs`,
+/// each lasting `t.seconds`.
+#[derive(Clone, Copy, Debug)]
+struct Clock {
+    t: Timing,
+    leg: usize,
+    legs: usize,
+}
+
+impl Clock {
+    /// The whole cycle, seconds: all legs, twice for ping-pong.
+    fn cycle(&self) -> f32 {
+        let forward = self.t.seconds * self.legs as f32;
+        match self.t.repeat {
+            RepeatMode::PingPong => 2.0 * forward,
+            _ => forward,
+        }
+    }
+
+    /// The times (fractions of the cycle) at which this leg is at its start
+    /// (`false`) or its end (`true`), from 0 to 1: it waits at its start,
+    /// runs, waits at its end (and for ping-pong runs back).
+    fn track(&self) -> Vec<(f64, bool)> {
+        let (i, n) = (self.leg as f64, self.legs as f64);
+        let mut pts = match self.t.repeat {
+            RepeatMode::PingPong => vec![
+                (0.0, false),
+                (i / (2.0 * n), false),
+                ((i + 1.0) / (2.0 * n), true),
+                ((2.0 * n - i - 1.0) / (2.0 * n), true),
+                ((2.0 * n - i) / (2.0 * n), false),
+                (1.0, false),
+            ],
+            _ => vec![
+                (0.0, false),
+                (i / n, false),
+                ((i + 1.0) / n, true),
+                (1.0, true),
+            ],
+        };
+        pts.dedup_by(|b, a| (a.0 - b.0).abs() < 1e-9);
+        pts
+    }
+
+    /// The intervals (fractions of the cycle) in which this leg is shown.
+    fn shown(&self) -> Vec<(f64, f64)> {
+        let (i, n) = (self.leg as f64, self.legs as f64);
+        let mut v = match self.t.repeat {
+            RepeatMode::PingPong => vec![
+                (i / (2.0 * n), (i + 1.0) / (2.0 * n)),
+                ((2.0 * n - i - 1.0) / (2.0 * n), (2.0 * n - i) / (2.0 * n)),
+            ],
+            _ => vec![(i / n, (i + 1.0) / n)],
+        };
+        if v.len() == 2 && (v[0].1 - v[1].0).abs() < 1e-9 {
+            v = vec![(v[0].0, v[1].1)];
+        }
+        v
+    }
+
+    fn finish(&self, a: Animate) -> Animate {
+        let a = a.set("fill", "freeze");
+        match self.t.repeat {
+            RepeatMode::Once => a,
+            _ => a.set("repeatCount", "indefinite"),
+        }
+    }
+}
+
+fn key_time(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
 /// An `<animate>` of one attribute from its value on the element, `from`,
-/// to `to` (and back, for ping-pong). Once and loop are SMIL "to"
-/// animations, which start from the element's own value, so the start is
-/// not written a second time (a third of an animated path's bytes);
-/// ping-pong needs `values="from;to;from"`.
-fn animate(attr: &str, from: &str, to: &str, t: Timing) -> Animate {
+/// to `to` (and back, for ping-pong). For a single leg, once and loop are
+/// SMIL "to" animations, which start from the element's own value, so the
+/// start is not written a second time (a third of an animated path's
+/// bytes); ping-pong needs `values="from;to;from"`. In a sequence of legs,
+/// every animation runs on the whole cycle and holds its ends outside its
+/// own leg (`keyTimes`), so all legs keep one clock.
+fn animate(attr: &str, from: &str, to: &str, c: Clock) -> Animate {
     let a = Animate::new().set("attributeName", attr);
-    let a = match t.repeat {
+    if c.legs > 1 {
+        let track = c.track();
+        let values: Vec<&str> = track
+            .iter()
+            .map(|&(_, end)| if end { to } else { from })
+            .collect();
+        let times: Vec<String> = track.iter().map(|&(t, _)| key_time(t)).collect();
+        return c.finish(
+            a.set("values", values.join(";"))
+                .set("keyTimes", times.join(";"))
+                .set("dur", secs(c.cycle())),
+        );
+    }
+    let a = match c.t.repeat {
         RepeatMode::PingPong => a
             .set("values", format!("{from};{to};{from}"))
-            .set("dur", secs(2.0 * t.seconds)),
-        _ => a.set("to", to).set("dur", secs(t.seconds)),
+            .set("dur", secs(2.0 * c.t.seconds)),
+        _ => a.set("to", to).set("dur", secs(c.t.seconds)),
     };
-    let a = a.set("fill", "freeze");
-    match t.repeat {
-        RepeatMode::Once => a,
-        _ => a.set("repeatCount", "indefinite"),
+    c.finish(a)
+}
+
+/// The discrete `visibility` animation that shows a leg's group only in its
+/// own part of the cycle.
+fn visibility(c: Clock) -> Animate {
+    let mut pts: Vec<(f64, &str)> = vec![(0.0, "hidden")];
+    for (a, b) in c.shown() {
+        pts.push((a, "visible"));
+        if b < 1.0 - 1e-9 {
+            pts.push((b, "hidden"));
+        }
     }
+    // A switch at time 0 replaces the initial value.
+    while pts.len() > 1 && pts[1].0 < 1e-9 {
+        pts.remove(0);
+    }
+    let values: Vec<&str> = pts.iter().map(|p| p.1).collect();
+    let times: Vec<String> = pts.iter().map(|p| key_time(p.0)).collect();
+    c.finish(
+        Animate::new()
+            .set("attributeName", "visibility")
+            .set("calcMode", "discrete")
+            .set("values", values.join(";"))
+            .set("keyTimes", times.join(";"))
+            .set("dur", secs(c.cycle())),
+    )
 }
 
 fn opacity_str(v: f32) -> String {
@@ -91,7 +207,7 @@ fn opacity_str(v: f32) -> String {
 
 /// The item, its path animated from `a` to `b` when their structure
 /// matches; otherwise both, cross-fading.
-fn morph_item(a: &Item, b: &Item, t: Timing, g: Group) -> Group {
+fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
     if same_structure(&a.paths, &b.paths) {
         let (da, db) = (path_data(&a.paths), path_data(&b.paths));
         let p = item_path(a);
@@ -242,13 +358,15 @@ fn merged(a: &[Item], b: &[Item]) -> Vec<(Item, Item)> {
 /// optional group opacity animation `(from, to)`.
 pub type MorphPart = (Drawing, Drawing, Option<(f32, f32)>);
 
-/// The animated SVG of one or more parts, each a pair of drawings of
-/// identical layer and item structure (the two ends of a stroke-mode morph,
-/// styled) and an optional group opacity animation `(from, to)` for
-/// cross-fades. Parts are drawn in order, each in its own group.
-/// Cost: linear in the path data.
-pub fn animated_svg(parts: &[MorphPart], t: Timing) -> String {
-    let Some((first, _, _)) = parts.first() else {
+/// The animated SVG of a sequence of legs (A → B, B → C, …), each one or
+/// more parts, each part a pair of drawings of identical layer and item
+/// structure (the two ends of a stroke-mode morph, styled) and an optional
+/// group opacity animation `(from, to)` for cross-fades. Parts are drawn in
+/// order, each in its own group; with several legs each leg is a group
+/// shown only during its own time, and a static renderer shows the first
+/// leg's start. Each leg lasts `t.seconds`. Cost: linear in the path data.
+pub fn animated_svg(legs: &[Vec<MorphPart>], t: Timing) -> String {
+    let Some((first, _, _)) = legs.iter().flatten().next() else {
         return Document::new().to_string();
     };
     let (w, h) = (first.width, first.height);
@@ -262,37 +380,61 @@ pub fn animated_svg(parts: &[MorphPart], t: Timing) -> String {
                 .set("height", h)
                 .set("fill", hex(first.paper)),
         );
-    let prefixed = parts.len() > 1;
-    for (i, (start, end, fade)) in parts.iter().enumerate() {
-        let mut part = Group::new();
-        if let Some((o0, o1)) = *fade {
-            part = part.set("opacity", opacity_str(o0)).add(animate(
-                "opacity",
-                &opacity_str(o0),
-                &opacity_str(o1),
-                t,
-            ));
-        }
-        for (la, lb) in start.layers.iter().zip(&end.layers) {
-            if la.items.is_empty() && lb.items.is_empty() {
-                continue;
+    let n = legs.len();
+    for (li, parts) in legs.iter().enumerate() {
+        let clock = Clock {
+            t,
+            leg: li,
+            legs: n,
+        };
+        let mut leg_group = Group::new();
+        if n > 1 {
+            leg_group = leg_group.set("id", format!("leg{li}"));
+            if li > 0 {
+                leg_group = leg_group.set("visibility", "hidden");
             }
-            // Ids stay unique when the two halves each have their layers.
-            let id = if prefixed {
-                format!("p{i}-{}", la.id)
-            } else {
-                la.id.clone()
-            };
-            let mut g = Group::new().set("id", id);
-            for (ia, ib) in merged(&la.items, &lb.items) {
-                if ia.paths.is_empty() && ib.paths.is_empty() {
+            leg_group = leg_group.add(visibility(clock));
+        }
+        let prefixed = parts.len() > 1 || n > 1;
+        for (i, (start, end, fade)) in parts.iter().enumerate() {
+            let mut part = Group::new();
+            if let Some((o0, o1)) = *fade {
+                part = part.set("opacity", opacity_str(o0)).add(animate(
+                    "opacity",
+                    &opacity_str(o0),
+                    &opacity_str(o1),
+                    clock,
+                ));
+            }
+            for (la, lb) in start.layers.iter().zip(&end.layers) {
+                if la.items.is_empty() && lb.items.is_empty() {
                     continue;
                 }
-                g = morph_item(&ia, &ib, t, g);
+                // Ids stay unique when parts and legs each have their layers.
+                let id = match (n > 1, prefixed) {
+                    (true, _) => format!("l{li}p{i}-{}", la.id),
+                    (false, true) => format!("p{i}-{}", la.id),
+                    _ => la.id.clone(),
+                };
+                let mut g = Group::new().set("id", id);
+                for (ia, ib) in merged(&la.items, &lb.items) {
+                    if ia.paths.is_empty() && ib.paths.is_empty() {
+                        continue;
+                    }
+                    g = morph_item(&ia, &ib, clock, g);
+                }
+                part = part.add(g);
             }
-            part = part.add(g);
+            // A single leg needs no group of its own.
+            if n > 1 {
+                leg_group = leg_group.add(part);
+            } else {
+                doc = doc.add(part);
+            }
         }
-        doc = doc.add(part);
+        if n > 1 {
+            doc = doc.add(leg_group);
+        }
     }
     doc.to_string()
 }
@@ -380,15 +522,54 @@ mod tests {
             seconds: 2.0,
             repeat,
         };
-        let once = animated_svg(&[(a.clone(), b.clone(), None)], timing(RepeatMode::Once));
+        let once = animated_svg(
+            &[vec![(a.clone(), b.clone(), None)]],
+            timing(RepeatMode::Once),
+        );
         assert!(once.contains(r#"d="M0 1l10 0""#), "{once}");
         assert!(once.contains(r#"to="M0 9l10 0""#) && !once.contains("values="));
         assert!(!once.contains("repeatCount"));
-        let pp = animated_svg(&[(a, b, None)], timing(RepeatMode::PingPong));
+        let pp = animated_svg(
+            &[vec![(a.clone(), b.clone(), None)]],
+            timing(RepeatMode::PingPong),
+        );
         assert!(
             pp.contains(r#"values="M0 1l10 0;M0 9l10 0;M0 1l10 0""#),
             "{pp}"
         );
         assert!(pp.contains(r#"dur="4s""#));
+        // Three keyframes: two legs on one clock, the second hidden at first.
+        let legs = vec![
+            vec![(a.clone(), b.clone(), None)],
+            vec![(b.clone(), a.clone(), None)],
+        ];
+        let seq = animated_svg(&legs, timing(RepeatMode::Loop));
+        assert!(seq.contains(r#"keyTimes="0;0.5;1" repeatCount="indefinite" values="M0 1l10 0;M0 9l10 0;M0 9l10 0""#), "{seq}");
+        assert!(
+            seq.contains(r#"values="M0 9l10 0;M0 9l10 0;M0 1l10 0""#),
+            "{seq}"
+        );
+        assert!(seq.contains(r#"id="leg1" visibility="hidden""#), "{seq}");
+        assert!(
+            seq.contains(r#"keyTimes="0;0.5" repeatCount="indefinite" values="visible;hidden""#),
+            "{seq}"
+        );
+        assert!(
+            seq.contains(r#"keyTimes="0;0.5" repeatCount="indefinite" values="hidden;visible""#),
+            "{seq}"
+        );
+        assert_eq!(seq.matches(r#"dur="4s""#).count(), 4, "{seq}");
+        let pp = Clock {
+            t: timing(RepeatMode::PingPong),
+            leg: 0,
+            legs: 2,
+        };
+        assert_eq!(pp.shown(), vec![(0.0, 0.25), (0.75, 1.0)]);
+        assert_eq!(
+            pp.track(),
+            vec![(0.0, false), (0.25, true), (0.75, true), (1.0, false)]
+        );
+        let last = Clock { leg: 1, ..pp };
+        assert_eq!(last.shown(), vec![(0.25, 0.75)]);
     }
 }

@@ -73,7 +73,14 @@ pub fn viewer_html(title: &str, svg: &str, thresholds: [f32; 5]) -> String {
 
 /// The animation player page around an animated SVG whose animations run
 /// A → B → A over two legs of `leg_seconds` each (ping-pong).
-pub fn player_html(title: &str, animated_svg: &str, leg_seconds: f32, repeat: &str) -> String {
+/// `marks` are the keyframes' positions on the timeline, `0..=1`.
+pub fn player_html(
+    title: &str,
+    animated_svg: &str,
+    leg_seconds: f32,
+    repeat: &str,
+    marks: &[f32],
+) -> String {
     let options: String = ["once", "loop", "pingpong"]
         .iter()
         .map(|m| {
@@ -81,9 +88,17 @@ pub fn player_html(title: &str, animated_svg: &str, leg_seconds: f32, repeat: &s
             format!("<option{sel}>{m}</option>")
         })
         .collect();
+    // The keyframes as tick marks on the timeline.
+    let datalist: String = format!(
+        "<datalist id=\"keys\">{}</datalist>",
+        marks
+            .iter()
+            .map(|m| format!("<option value=\"{:.4}\"></option>", m.clamp(0.0, 1.0)))
+            .collect::<String>()
+    );
     let bar = format!(
         "<button id=\"play\">pause</button>\
-<input type=\"range\" id=\"scrub\" min=\"0\" max=\"1\" step=\"0.001\" value=\"0\" aria-label=\"position\">\
+<input type=\"range\" id=\"scrub\" min=\"0\" max=\"1\" step=\"0.001\" value=\"0\" aria-label=\"position\" list=\"keys\">{datalist}\
 <label>speed <input type=\"range\" id=\"speed\" min=\"0.1\" max=\"4\" step=\"0.05\" value=\"1\"></label><span id=\"sval\">×1.00</span>\
 <label>repeat <select id=\"repeat\">{options}</select></label><span id=\"time\"></span>"
     );
@@ -106,10 +121,11 @@ mod tests {
             "only the SVG namespace"
         );
         assert!(!html.contains("src=") && !html.contains("href=\"http"));
-        let player = player_html("m", svg, 2.0, "loop");
+        let player = player_html("m", svg, 2.0, "loop", &[0.0, 0.5, 1.0]);
         assert!(
             player.contains("data-leg=\"2.000\"")
                 && player.contains("<option selected>loop</option>")
+                && player.contains("<option value=\"0.5000\"></option>")
         );
     }
 }

@@ -1,0 +1,951 @@
+//! The animation front door: portraits of two or more expressions of one
+//! face, brought into the first one's frame and morphed leg by leg (A → B,
+//! B → C, …) with no control points; played as raster frames, an animated
+//! GIF or an animated SVG.
+//!
+//! A leg is one stroke-mode morph ([`morph_scenes`]: every stroke travels
+//! to its nearest counterpart) split into the parts that move and the parts
+//! that cross-fade, or, in pixel mode, the paper's pixel correspondences.
+//! Consecutive legs share their keyframe exactly: the last frame of a leg
+//! is its end portrait, which is the first frame of the next.
+//!
+//! Frames are rendered in parallel in chunks into reused canvases and
+//! handed on in order, so the output does not depend on the thread count.
+//!
+//! ```no_run
+//! use linemorph::{style::Style, Animation, AnimationOptions, Portrait};
+//! let a = Portrait::from_photo(&image::open("a.jpg").unwrap().to_rgb8());
+//! let b = Portrait::from_photo(&image::open("b.jpg").unwrap().to_rgb8());
+//! let anim = Animation::from_portraits(&[a, b], &Style::default(), AnimationOptions::default(), true).unwrap();
+//! let gif = anim.gif(Vec::new(), &mut |_| {}).unwrap();
+//! ```
+
+use std::io::Write;
+
+use rayon::prelude::*;
+use tiny_skia::Pixmap;
+
+use crate::face::{is_aligned, Similarity};
+use crate::morph::{
+    correspondences, frame_bilevel_into, frame_grey_into, Correspondences, MorphError,
+};
+use crate::portrait::{fit_params, Portrait};
+use crate::raster::dt::Metric;
+use crate::raster::{Bitmap, GrayF};
+use crate::render::drawing::Drawing;
+use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
+use crate::render::paint::render_into;
+use crate::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
+use crate::render::styling::style_scene;
+use crate::render::View;
+use crate::scene::Scene;
+use crate::stroke_morph::{lerp_scene, morph_scenes, Counts, RegionMotion, ScenePair};
+use crate::style::{BaseMode, Style};
+
+/// The most steps a leg may have: 1000 in-betweens are over half a minute
+/// at 30 fps.
+pub const MAX_STEPS: usize = 1000;
+
+/// How pixel-mode frames are shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shade {
+    /// Each moving pixel lands on the nearest pixel: black on white.
+    Bilevel,
+    /// Each moving pixel is splatted with bilinear coverage: anti-aliased.
+    Grey,
+}
+
+/// What moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MorphMode {
+    /// Strokes stay curves while they move (vector and raster outputs).
+    Strokes,
+    /// Every ink pixel moves alone, as in the paper (raster outputs only).
+    Pixels(Shade),
+}
+
+/// Settings of an animation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnimationOptions {
+    /// Steps per leg: a leg has `steps + 1` frames, the last shared with
+    /// the next leg. `1..=MAX_STEPS`.
+    pub steps: usize,
+    /// Frames per second, `(0, 100]`.
+    pub fps: f32,
+    /// Whether it plays once, loops, or goes back and forth.
+    pub repeat: RepeatMode,
+    /// What moves.
+    pub mode: MorphMode,
+    /// The metric of "nearest".
+    pub metric: Metric,
+    /// A's strokes fade out while B's fade in, instead of moving.
+    pub crossfade: bool,
+    /// Compute the pixel correspondences of every leg even in stroke mode
+    /// (to write them out).
+    pub pixel_pairs: bool,
+}
+
+impl Default for AnimationOptions {
+    fn default() -> Self {
+        AnimationOptions {
+            steps: 60,
+            fps: 30.0,
+            repeat: RepeatMode::Loop,
+            mode: MorphMode::Strokes,
+            metric: Metric::L2,
+            crossfade: false,
+            pixel_pairs: false,
+        }
+    }
+}
+
+/// Why an animation could not be made or written.
+#[derive(Debug, thiserror::Error)]
+pub enum AnimationError {
+    /// Fewer than two keyframes.
+    #[error("an animation needs at least two portraits, got {0}")]
+    TooFewKeys(usize),
+    /// A keyframe's scene differs in size from the first.
+    #[error(
+        "portrait {index} is {width}×{height} pixels but the first is {first_width}×{first_height}; \
+         align the portraits (or give photos of one size)"
+    )]
+    SizeMismatch {
+        /// Zero-based index of the keyframe.
+        index: usize,
+        /// Its width, pixels.
+        width: u32,
+        /// Its height, pixels.
+        height: u32,
+        /// The first keyframe's width, pixels.
+        first_width: u32,
+        /// The first keyframe's height, pixels.
+        first_height: u32,
+    },
+    /// A keyframe draws no ink.
+    #[error(
+        "portrait {0} draws no ink, so there is nothing to morph to or from; \
+         check that the photo shows a face, or try another style"
+    )]
+    NoInk(usize),
+    /// `steps` outside `1..=MAX_STEPS`.
+    #[error("the number of steps must be within 1..={MAX_STEPS}, got {0}")]
+    BadSteps(usize),
+    /// `fps` outside `(0, 100]`.
+    #[error("the frame rate must be within (0, 100] frames per second, got {0}")]
+    BadFps(f32),
+    /// A vector output of a pixel-mode animation.
+    #[error(
+        "pixel mode draws raster frames only; write a GIF or PNG frames, or morph strokes for SVG"
+    )]
+    NoVector,
+    /// The canvas is too large to render.
+    #[error("the {0}×{1} canvas is too large to render")]
+    Canvas(u32, u32),
+    /// Writing the GIF failed.
+    #[error(transparent)]
+    Gif(#[from] GifError),
+}
+
+/// One part of a leg: a scene pair drawn in order, with its cross-fade
+/// opacities `(at A, at B)` if it fades.
+#[derive(Clone, Debug)]
+struct Part {
+    pair: ScenePair,
+    fade: Option<(f32, f32)>,
+}
+
+/// One leg, from one keyframe to the next.
+struct Leg {
+    parts: Vec<Part>,
+    pixels: Option<Correspondences>,
+}
+
+/// An animation through two or more keyframes of one size.
+pub struct Animation {
+    width: u32,
+    height: u32,
+    style: Style,
+    opts: AnimationOptions,
+    keys: Vec<Scene>,
+    legs: Vec<Leg>,
+    paper: [u8; 3],
+    ink: [u8; 3],
+}
+
+/// Which items of one kind a part takes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    None,
+    A,
+    B,
+    All,
+}
+
+/// A scene pair restricted to some of its strokes, regions, dots and
+/// solids.
+fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Side) -> ScenePair {
+    let n = pair.from_a;
+    fn keep<T: Clone>(v: &[T], n: usize, side: Side) -> Vec<T> {
+        let n = n.min(v.len());
+        match side {
+            Side::None => Vec::new(),
+            Side::A => v[..n].to_vec(),
+            Side::B => v[n..].to_vec(),
+            Side::All => v.to_vec(),
+        }
+    }
+    // The tones go with the solids: each portrait's hatching stays where it
+    // is and cross-fades with its solid areas.
+    let tone = match solids {
+        Side::A => pair.start.tone.clone(),
+        Side::B => pair.end.tone.clone(),
+        Side::None | Side::All => None,
+    };
+    let pick = |s: &Scene| Scene {
+        width: s.width,
+        height: s.height,
+        strokes: keep(&s.strokes, n.strokes, strokes),
+        regions: keep(&s.regions, n.regions, regions),
+        dots: keep(&s.dots, n.dots, dots),
+        solids: keep(&s.solids, n.solids, solids),
+        tone: tone.clone(),
+    };
+    let count = |side: Side, n: usize| {
+        if side == Side::B || side == Side::None {
+            0
+        } else {
+            n
+        }
+    };
+    ScenePair {
+        start: pick(&pair.start),
+        end: pick(&pair.end),
+        from_a: Counts {
+            strokes: count(strokes, n.strokes),
+            regions: count(regions, n.regions),
+            dots: count(dots, n.dots),
+            solids: count(solids, n.solids),
+        },
+    }
+}
+
+/// The parts of a leg, drawn in order, with their cross-fades: the whole
+/// morph, with the line layer's solid areas (and the regions, when they
+/// fade) of A fading out and B's fading in under the moving strokes; or,
+/// with `crossfade`, A's half fading out and B's fading in.
+fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool) -> Vec<Part> {
+    use Side::*;
+    let part = |pair, fade| Part { pair, fade };
+    if crossfade {
+        return vec![
+            part(subset(pair, A, A, A, A), Some((1.0, 0.0))),
+            part(subset(pair, B, B, B, B), Some((0.0, 1.0))),
+        ];
+    }
+    let (fading, moving) = if motion == RegionMotion::Fade {
+        ((A, B), None)
+    } else {
+        ((None, None), All)
+    };
+    let mut out = vec![
+        part(subset(pair, None, fading.0, None, A), Some((1.0, 0.0))),
+        part(subset(pair, None, fading.1, None, B), Some((0.0, 1.0))),
+        part(subset(pair, All, moving, All, None), Option::None),
+    ];
+    // A part with nothing in it draws nothing: leave it out.
+    out.retain(|p| {
+        let s = &p.pair.start;
+        !(s.strokes.is_empty()
+            && s.regions.is_empty()
+            && s.dots.is_empty()
+            && s.solids.is_empty()
+            && s.tone.is_none())
+    });
+    if out.is_empty() {
+        out.push(part(pair.clone(), Option::None));
+    }
+    out
+}
+
+fn with_opacity(mut d: Drawing, f: f32) -> Drawing {
+    for l in &mut d.layers {
+        for it in &mut l.items {
+            it.opacity *= f;
+        }
+    }
+    d
+}
+
+fn rgb(c: crate::style::Color) -> [u8; 3] {
+    [c.r, c.g, c.b]
+}
+
+/// BT.601 luma of an sRGB triple, 0..=255 scaled by 1000.
+#[inline]
+fn luma1000(r: u8, g: u8, b: u8) -> i32 {
+    299 * r as i32 + 587 * g as i32 + 114 * b as i32
+}
+
+/// Maps a canvas's pixels to palette levels `0..LEVELS` by how far their
+/// luma lies from the paper's towards the ink's.
+struct LevelMap {
+    paper: i32,
+    span: i32,
+}
+
+impl LevelMap {
+    fn new(paper: [u8; 3], ink: [u8; 3]) -> Self {
+        let (p, i) = (
+            luma1000(paper[0], paper[1], paper[2]),
+            luma1000(ink[0], ink[1], ink[2]),
+        );
+        let span = if (p - i).abs() < 1000 { 1000 } else { p - i };
+        LevelMap { paper: p, span }
+    }
+
+    /// The levels of an RGBA canvas (opaque, so premultiplied is straight)
+    /// into `out`, reused.
+    fn levels(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
+        let top = (LEVELS - 1) as i32;
+        out.clear();
+        out.extend(pixmap.data().chunks_exact(4).map(|p| {
+            let d = (self.paper - luma1000(p[0], p[1], p[2])) * top;
+            // round(top · d / span), clamped to 0..=top, in integers.
+            let v = (2 * d + self.span) / (2 * self.span);
+            v.clamp(0, top) as u8
+        }));
+    }
+
+    /// The ink set of a canvas: pixels at least half-way to the ink.
+    fn ink(&self, pixmap: &Pixmap) -> Bitmap {
+        let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
+        let d = pixmap.data();
+        Bitmap::from_fn(w, h, |x, y| {
+            let p = &d[4 * (y * w + x)..];
+            2 * (self.paper - luma1000(p[0], p[1], p[2])) >= self.span
+        })
+    }
+}
+
+/// A reusable canvas and the scratch of a pixel-mode frame.
+struct Canvas {
+    pixmap: Pixmap,
+    grey: GrayF,
+    bits: Bitmap,
+}
+
+impl Canvas {
+    fn new(w: u32, h: u32) -> Result<Canvas, AnimationError> {
+        Ok(Canvas {
+            pixmap: Pixmap::new(w, h).ok_or(AnimationError::Canvas(w, h))?,
+            grey: GrayF::new(0, 0),
+            bits: Bitmap::new(0, 0),
+        })
+    }
+}
+
+impl Animation {
+    /// An animation through `keys`, scenes of one size (photo pixels) in
+    /// play order, styled by `style`. Errors: fewer than two keys, sizes
+    /// that differ, a key with no ink, options out of range. Cost: one
+    /// stroke morph per leg (two feature transforms each, O(pixels)), and
+    /// in pixel mode a render and the correspondences per leg.
+    pub fn new(
+        keys: Vec<Scene>,
+        style: &Style,
+        opts: AnimationOptions,
+    ) -> Result<Animation, AnimationError> {
+        Animation::build(keys, None, style, opts)
+    }
+
+    /// An animation through line images given as ink (one size, in play
+    /// order), morphed directly as the paper defines it: in pixel mode the
+    /// ink pixels themselves travel; in stroke mode each image is first
+    /// traced and fitted into strokes, fills and dots
+    /// ([`crate::scene::art_scene`]). Errors as [`new`](Self::new).
+    /// Cost: the tracing, then as `new`.
+    pub fn from_ink(
+        inks: Vec<Bitmap>,
+        style: &Style,
+        opts: AnimationOptions,
+    ) -> Result<Animation, AnimationError> {
+        let params = fit_params(style);
+        let keys = inks
+            .par_iter()
+            .map(|ink| {
+                crate::scene::art_scene(
+                    ink,
+                    style.base.min_area as usize,
+                    &params,
+                    style.base.mode == BaseMode::Outline,
+                )
+            })
+            .collect();
+        Animation::build(keys, Some(inks), style, opts)
+    }
+
+    fn build(
+        keys: Vec<Scene>,
+        given_ink: Option<Vec<Bitmap>>,
+        style: &Style,
+        opts: AnimationOptions,
+    ) -> Result<Animation, AnimationError> {
+        if keys.len() < 2 {
+            return Err(AnimationError::TooFewKeys(keys.len()));
+        }
+        if opts.steps == 0 || opts.steps > MAX_STEPS {
+            return Err(AnimationError::BadSteps(opts.steps));
+        }
+        if !(opts.fps > 0.0 && opts.fps <= 100.0) {
+            return Err(AnimationError::BadFps(opts.fps));
+        }
+        let (width, height) = (keys[0].width, keys[0].height);
+        if let Some((index, s)) = keys
+            .iter()
+            .enumerate()
+            .find(|(_, s)| (s.width, s.height) != (width, height))
+        {
+            return Err(AnimationError::SizeMismatch {
+                index,
+                width: s.width,
+                height: s.height,
+                first_width: width,
+                first_height: height,
+            });
+        }
+        let paper = rgb(style.paper.color);
+        let ink = rgb(style.detail.color);
+        let levels = LevelMap::new(paper, ink);
+        let params = fit_params(style);
+        let motion = match style.base.mode {
+            BaseMode::Outline | BaseMode::None => RegionMotion::Move,
+            BaseMode::Fill | BaseMode::Hatch => RegionMotion::Fade,
+        };
+        let pixel_mode = matches!(opts.mode, MorphMode::Pixels(_));
+        // The ink of each key as drawn, when pixels move or are asked for.
+        let inks: Option<Vec<Bitmap>> = if given_ink.is_some() {
+            given_ink
+        } else if pixel_mode || opts.pixel_pairs {
+            let mut canvas = Canvas::new(width, height)?;
+            let view = View::whole(width, height);
+            Some(
+                keys.iter()
+                    .map(|s| {
+                        render_into(&style_scene(s, style), view, &mut canvas.pixmap);
+                        levels.ink(&canvas.pixmap)
+                    })
+                    .collect(),
+            )
+        } else {
+            None
+        };
+        let morph_err = |leg: usize, e: MorphError| match e {
+            MorphError::NoInkA => AnimationError::NoInk(leg),
+            _ => AnimationError::NoInk(leg + 1),
+        };
+        let legs = (0..keys.len() - 1)
+            .into_par_iter()
+            .map(|i| -> Result<Leg, AnimationError> {
+                let pixels = match &inks {
+                    Some(inks) => Some(
+                        correspondences(&inks[i], &inks[i + 1], opts.metric)
+                            .map_err(|e| morph_err(i, e))?,
+                    ),
+                    None => None,
+                };
+                let parts = if pixel_mode {
+                    Vec::new()
+                } else {
+                    let pair = morph_scenes(&keys[i], &keys[i + 1], opts.metric, &params, motion)
+                        .map_err(|e| morph_err(i, e))?;
+                    parts(&pair, motion, opts.crossfade)
+                };
+                Ok(Leg { parts, pixels })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Animation {
+            width,
+            height,
+            style: style.clone(),
+            opts,
+            keys,
+            legs,
+            paper,
+            ink,
+        })
+    }
+
+    /// An animation through portraits in play order: each drawn on its own
+    /// photo, then (with `align`) scaled and moved so that its face box
+    /// lands on the first one's, unless the two already agree (see
+    /// [`is_aligned`]). Without `align` every photo must have the first's
+    /// size. The portraits are analysed in parallel. Errors as
+    /// [`new`](Self::new). Cost: one analysis per portrait, then `new`.
+    pub fn from_portraits(
+        portraits: &[Portrait],
+        style: &Style,
+        opts: AnimationOptions,
+        align: bool,
+    ) -> Result<Animation, AnimationError> {
+        let Some(first) = portraits.first() else {
+            return Err(AnimationError::TooFewKeys(0));
+        };
+        let (w, h) = first.size();
+        let face = first.layout().face;
+        let keys = portraits
+            .par_iter()
+            .map(|p| {
+                let scene = p.scene(style);
+                if !align || is_aligned((w, h), face, p.size(), p.layout().face) {
+                    return scene;
+                }
+                scene.transformed(&Similarity::between(p.layout().face, face), w, h)
+            })
+            .collect();
+        Animation::new(keys, style, opts)
+    }
+
+    /// Width and height of every frame, pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The options it was made with.
+    pub fn options(&self) -> &AnimationOptions {
+        &self.opts
+    }
+
+    /// The keyframes' scenes, aligned, in play order.
+    pub fn keys(&self) -> &[Scene] {
+        &self.keys
+    }
+
+    /// The pixel correspondences of each leg, when pixel mode or
+    /// [`AnimationOptions::pixel_pairs`] asked for them.
+    pub fn correspondences(&self) -> Vec<&Correspondences> {
+        self.legs.iter().filter_map(|l| l.pixels.as_ref()).collect()
+    }
+
+    /// Frames from the first keyframe to the last: `steps` per leg, plus
+    /// the first.
+    fn forward_frames(&self) -> usize {
+        self.legs.len() * self.opts.steps + 1
+    }
+
+    /// Number of frames in play order: the forward frames, and for
+    /// ping-pong the way back without repeating either end.
+    pub fn frame_count(&self) -> usize {
+        let n = self.forward_frames();
+        match self.opts.repeat {
+            RepeatMode::PingPong => (2 * n).saturating_sub(2).max(1),
+            _ => n,
+        }
+    }
+
+    /// The frame indices (play order, going forward) of the keyframes.
+    pub fn keyframe_frames(&self) -> Vec<usize> {
+        (0..=self.legs.len()).map(|i| i * self.opts.steps).collect()
+    }
+
+    /// Leg and parameter `t ∈ [0, 1]` of frame `i` in play order (clamped
+    /// to the last frame).
+    fn at(&self, i: usize) -> (usize, f32) {
+        let n = self.forward_frames();
+        let i = i.min(self.frame_count() - 1);
+        let j = if i < n { i } else { 2 * n - 2 - i };
+        let k = self.opts.steps;
+        let leg = (j / k).min(self.legs.len() - 1);
+        (leg, (j - leg * k) as f32 / k as f32)
+    }
+
+    /// The styled drawings of a stroke-mode frame, one per part, with the
+    /// parts' cross-fade opacities applied, merged into one drawing.
+    fn frame_drawing(&self, leg: usize, t: f32) -> Drawing {
+        let mut merged: Option<Drawing> = None;
+        for p in &self.legs[leg].parts {
+            let d = style_scene(&lerp_scene(&p.pair, t), &self.style);
+            let d = match p.fade {
+                Some((o0, o1)) => with_opacity(d, o0 + t * (o1 - o0)),
+                None => d,
+            };
+            match &mut merged {
+                None => merged = Some(d),
+                Some(m) => m.layers.extend(d.layers),
+            }
+        }
+        merged.unwrap_or_else(|| style_scene(&self.keys[leg], &self.style))
+    }
+
+    /// Draws frame `i` (play order) into `canvas`.
+    fn draw(&self, i: usize, canvas: &mut Canvas) {
+        let (leg, t) = self.at(i);
+        let l = &self.legs[leg];
+        match (self.opts.mode, &l.pixels) {
+            (MorphMode::Pixels(shade), Some(c)) => {
+                let mix = |c: f32| {
+                    let c = c.clamp(0.0, 1.0);
+                    let ch = |i: usize| {
+                        (self.paper[i] as f32 + c * (self.ink[i] as f32 - self.paper[i] as f32))
+                            .round() as u8
+                    };
+                    [ch(0), ch(1), ch(2), 255]
+                };
+                let data = canvas.pixmap.data_mut();
+                match shade {
+                    Shade::Bilevel => {
+                        frame_bilevel_into(c, t, &mut canvas.bits);
+                        let (on, off) = (mix(1.0), mix(0.0));
+                        for (px, &b) in data.chunks_exact_mut(4).zip(canvas.bits.as_slice()) {
+                            px.copy_from_slice(if b { &on } else { &off });
+                        }
+                    }
+                    Shade::Grey => {
+                        frame_grey_into(c, t, &mut canvas.grey);
+                        for (px, &g) in data.chunks_exact_mut(4).zip(canvas.grey.as_slice()) {
+                            px.copy_from_slice(&mix(g));
+                        }
+                    }
+                }
+            }
+            // A keyframe is drawn as its own portrait: the morph's ends
+            // hold the other portrait's strokes collapsed onto this one's
+            // lines, at no width, which rasterizers would leave as specks.
+            _ => {
+                let drawing = if t <= 0.0 {
+                    style_scene(&self.keys[leg], &self.style)
+                } else if t >= 1.0 {
+                    style_scene(&self.keys[leg + 1], &self.style)
+                } else {
+                    self.frame_drawing(leg, t)
+                };
+                render_into(
+                    &drawing,
+                    View::whole(self.width, self.height),
+                    &mut canvas.pixmap,
+                )
+            }
+        }
+    }
+
+    /// Frame `i` (play order) as RGB. Cost: one render.
+    pub fn frame(&self, i: usize) -> Result<image::RgbImage, AnimationError> {
+        let mut canvas = Canvas::new(self.width, self.height)?;
+        self.draw(i, &mut canvas);
+        Ok(crate::render::paint::to_rgb(&canvas.pixmap))
+    }
+
+    /// Every frame in play order, rendered in parallel: `work(i, rgba, out)`
+    /// runs on a worker for frame `i` with its canvas (RGBA, opaque) and a
+    /// reused output buffer of its own; `sink(i, out)` then runs on the
+    /// calling thread for each frame in order. Canvases and buffers are
+    /// reused from chunk to chunk, so memory is a few frames whatever the
+    /// length, and the result does not depend on the thread count.
+    /// Stops at the first error of `sink`. Cost: one render per frame.
+    pub fn for_each_frame<S, E>(
+        &self,
+        work: impl Fn(usize, &Pixmap, &mut S) + Sync,
+        mut sink: impl FnMut(usize, &mut S) -> Result<(), E>,
+    ) -> Result<(), E>
+    where
+        S: Default + Send,
+        E: From<AnimationError>,
+    {
+        let n = self.frame_count();
+        let chunk = (2 * rayon::current_num_threads()).clamp(2, 16).min(n);
+        let mut slots: Vec<(Canvas, S)> = (0..chunk)
+            .map(|_| Ok((Canvas::new(self.width, self.height)?, S::default())))
+            .collect::<Result<_, AnimationError>>()?;
+        for start in (0..n).step_by(chunk) {
+            let m = chunk.min(n - start);
+            slots[..m]
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(j, (canvas, out))| {
+                    self.draw(start + j, canvas);
+                    work(start + j, &canvas.pixmap, out);
+                });
+            for (j, (_, out)) in slots[..m].iter_mut().enumerate() {
+                sink(start + j, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The animation as a GIF on `out`: the 16-level palette from paper to
+    /// the detail ink, each frame after the first only the rectangle that
+    /// changed (levels and LZW computed in parallel). `progress(frames
+    /// written)` is called after each frame. Returns the writer, flushed.
+    /// Errors: a canvas over GIF's 65535 px a side, write failures.
+    /// Cost: one render and one LZW pass per frame.
+    pub fn gif<W: Write>(
+        &self,
+        out: W,
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<W, AnimationError> {
+        let (gw, gh) = crate::render::gif::gif_size(self.width as usize, self.height as usize)?;
+        let repeat = if self.opts.repeat == RepeatMode::Once {
+            Repeat::Once
+        } else {
+            Repeat::Loop
+        };
+        let mut sink = GifSink::new(out, gw, gh, self.paper, self.ink, self.opts.fps, repeat)?;
+        let levels = LevelMap::new(self.paper, self.ink);
+        // Each slot keeps its frame's levels and its encoding; the levels of
+        // the frame before a chunk are kept to encode its first frame.
+        #[derive(Default)]
+        struct Slot {
+            levels: Vec<u8>,
+            encoded: Option<crate::render::gif::EncodedFrame>,
+        }
+        let n = self.frame_count();
+        let chunk = (2 * rayon::current_num_threads()).clamp(2, 16).min(n);
+        let mut canvases: Vec<Canvas> = (0..chunk)
+            .map(|_| Canvas::new(self.width, self.height))
+            .collect::<Result<_, _>>()?;
+        let mut slots: Vec<Slot> = (0..chunk).map(|_| Slot::default()).collect();
+        let mut previous: Vec<u8> = Vec::new();
+        for start in (0..n).step_by(chunk) {
+            let m = chunk.min(n - start);
+            canvases[..m]
+                .par_iter_mut()
+                .zip(&mut slots[..m])
+                .enumerate()
+                .for_each(|(j, (canvas, slot))| {
+                    self.draw(start + j, canvas);
+                    levels.levels(&canvas.pixmap, &mut slot.levels);
+                });
+            let encoded: Vec<Result<_, GifError>> = (0..m)
+                .into_par_iter()
+                .map(|j| {
+                    let prev = if j > 0 {
+                        Some(slots[j - 1].levels.as_slice())
+                    } else {
+                        (!previous.is_empty()).then_some(previous.as_slice())
+                    };
+                    encode_delta(prev, &slots[j].levels, gw, gh)
+                })
+                .collect();
+            for (j, e) in encoded.into_iter().enumerate() {
+                slots[j].encoded = Some(e?);
+            }
+            for (j, slot) in slots[..m].iter_mut().enumerate() {
+                if let Some(e) = slot.encoded.take() {
+                    sink.push_encoded(e)?;
+                }
+                progress(start + j + 1);
+            }
+            std::mem::swap(&mut previous, &mut slots[m - 1].levels);
+        }
+        Ok(sink.finish()?)
+    }
+
+    /// The styled ends of every part of every leg, for vector outputs.
+    /// Errors: [`AnimationError::NoVector`] in pixel mode.
+    pub fn styled_legs(&self) -> Result<Vec<Vec<MorphPart>>, AnimationError> {
+        if matches!(self.opts.mode, MorphMode::Pixels(_)) {
+            return Err(AnimationError::NoVector);
+        }
+        Ok(self
+            .legs
+            .iter()
+            .map(|l| {
+                l.parts
+                    .iter()
+                    .map(|p| {
+                        (
+                            style_scene(&p.pair.start, &self.style),
+                            style_scene(&p.pair.end, &self.style),
+                            p.fade,
+                        )
+                    })
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// The SMIL timing: seconds per leg and the repeat mode.
+    pub fn timing(&self) -> Timing {
+        Timing {
+            seconds: self.opts.steps as f32 / self.opts.fps,
+            repeat: self.opts.repeat,
+        }
+    }
+
+    /// The animation as an animated SVG that plays in a browser with no
+    /// script; a static renderer shows the first keyframe. Errors:
+    /// [`AnimationError::NoVector`] in pixel mode. Cost: linear in the
+    /// path data.
+    pub fn svg(&self) -> Result<String, AnimationError> {
+        Ok(animated_svg(&self.styled_legs()?, self.timing()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lines::fit::fit;
+
+    /// A scene of one horizontal line at height `y`.
+    fn line_at(y: f32) -> Scene {
+        let samples: Vec<[f32; 2]> = (10..50).map(|x| [x as f32 + 0.5, y]).collect();
+        let params = crate::lines::fit::FitParams {
+            tolerance: 0.8,
+            corner_angle: 60.0,
+        };
+        let f = fit(&samples, false, &params);
+        Scene {
+            width: 60,
+            height: 40,
+            regions: Vec::new(),
+            strokes: vec![crate::scene::Stroke {
+                window: None,
+                length: 40.0,
+                closed: false,
+                samples,
+                fit: f,
+                strength: None,
+                free_ends: [true, true],
+                weight: 1.0,
+            }],
+            dots: Vec::new(),
+            solids: Vec::new(),
+            tone: None,
+        }
+    }
+
+    fn opts(steps: usize, repeat: RepeatMode) -> AnimationOptions {
+        AnimationOptions {
+            steps,
+            repeat,
+            ..AnimationOptions::default()
+        }
+    }
+
+    #[test]
+    fn legs_share_their_keyframes_and_ping_pong_comes_back() {
+        let style = Style::default();
+        let keys = vec![line_at(10.5), line_at(20.5), line_at(30.5)];
+        let anim = Animation::new(keys.clone(), &style, opts(4, RepeatMode::Loop)).unwrap();
+        assert_eq!(anim.frame_count(), 9);
+        assert_eq!(anim.keyframe_frames(), vec![0, 4, 8]);
+        let lm = LevelMap::new(anim.paper, anim.ink);
+        let key = |s: &Scene| {
+            let mut c = Canvas::new(60, 40).unwrap();
+            render_into(&style_scene(s, &style), View::whole(60, 40), &mut c.pixmap);
+            lm.ink(&c.pixmap)
+        };
+        let frame = |a: &Animation, i| {
+            let mut c = Canvas::new(60, 40).unwrap();
+            a.draw(i, &mut c);
+            lm.ink(&c.pixmap)
+        };
+        // The same ink within a pixel, both ways (the other end's strokes,
+        // collapsed onto this one's, may widen a line by a fraction).
+        let near = |a: &Bitmap, b: &Bitmap| {
+            let covered = |a: &Bitmap, b: &Bitmap| {
+                (0..40).all(|y| {
+                    (0..60).all(|x| {
+                        !a.get(x, y)
+                            || (y.saturating_sub(1)..=(y + 1).min(39)).any(|v| {
+                                (x.saturating_sub(1)..=(x + 1).min(59)).any(|u| b.get(u, v))
+                            })
+                    })
+                })
+            };
+            a.count_ink() > 0 && covered(a, b) && covered(b, a)
+        };
+        assert!(
+            near(&frame(&anim, 0), &key(&keys[0])),
+            "the first frame is A"
+        );
+        assert!(near(&frame(&anim, 4), &key(&keys[1])), "frame 4 is B");
+        assert!(
+            near(&frame(&anim, 8), &key(&keys[2])),
+            "the last frame is C"
+        );
+        assert!(
+            !near(&frame(&anim, 2), &key(&keys[0])),
+            "frame 2 is between"
+        );
+        let pp = Animation::new(keys.clone(), &style, opts(4, RepeatMode::PingPong)).unwrap();
+        assert_eq!(pp.frame_count(), 16);
+        assert_eq!(pp.at(8), (1, 1.0));
+        assert_eq!(pp.at(9), (1, 0.75));
+        assert_eq!(pp.at(15), (0, 0.25));
+        assert!(near(&frame(&pp, 12), &key(&keys[1])), "back through B");
+    }
+
+    #[test]
+    fn gif_frames_are_the_rendered_frames() {
+        let style = Style::default();
+        let keys = vec![line_at(10.5), line_at(30.5)];
+        let anim = Animation::new(keys, &style, opts(5, RepeatMode::Once)).unwrap();
+        let bytes = anim.gif(Vec::new(), &mut |_| {}).unwrap();
+        let mut d = gif::DecodeOptions::new();
+        d.set_color_output(gif::ColorOutput::Indexed);
+        let mut d = d.read_info(&bytes[..]).unwrap();
+        let mut canvas = vec![0u8; 60 * 40];
+        let lm = LevelMap::new(anim.paper, anim.ink);
+        let mut i = 0;
+        while let Some(f) = d.read_next_frame().unwrap() {
+            for (j, &v) in f.buffer.iter().enumerate() {
+                let (x, y) = (
+                    f.left as usize + j % f.width as usize,
+                    f.top as usize + j / f.width as usize,
+                );
+                if Some(v) != f.transparent {
+                    canvas[y * 60 + x] = v;
+                }
+            }
+            let mut c = Canvas::new(60, 40).unwrap();
+            anim.draw(i, &mut c);
+            let mut want = Vec::new();
+            lm.levels(&c.pixmap, &mut want);
+            assert_eq!(canvas, want, "frame {i}");
+            i += 1;
+        }
+        assert_eq!(i, 6);
+    }
+
+    #[test]
+    fn bad_requests_are_refused() {
+        let style = Style::default();
+        let a = line_at(10.5);
+        assert!(matches!(
+            Animation::new(vec![a.clone()], &style, opts(4, RepeatMode::Loop)),
+            Err(AnimationError::TooFewKeys(1))
+        ));
+        assert!(matches!(
+            Animation::new(
+                vec![a.clone(), a.clone()],
+                &style,
+                opts(0, RepeatMode::Loop)
+            ),
+            Err(AnimationError::BadSteps(0))
+        ));
+        let mut small = a.clone();
+        small.width = 30;
+        assert!(matches!(
+            Animation::new(vec![a.clone(), small], &style, opts(4, RepeatMode::Loop)),
+            Err(AnimationError::SizeMismatch { index: 1, .. })
+        ));
+        let mut empty = a.clone();
+        empty.strokes.clear();
+        let e = Animation::new(
+            vec![a.clone(), a.clone(), empty],
+            &style,
+            opts(4, RepeatMode::Loop),
+        )
+        .err()
+        .unwrap();
+        assert!(matches!(e, AnimationError::NoInk(2)), "{e}");
+        let pixels = AnimationOptions {
+            mode: MorphMode::Pixels(Shade::Grey),
+            ..opts(4, RepeatMode::Loop)
+        };
+        let anim = Animation::new(vec![a.clone(), line_at(20.5)], &style, pixels).unwrap();
+        assert!(matches!(anim.svg(), Err(AnimationError::NoVector)));
+        assert_eq!(anim.correspondences().len(), 1);
+    }
+}
