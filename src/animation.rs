@@ -288,10 +288,18 @@ fn luma1000(r: u8, g: u8, b: u8) -> i32 {
 }
 
 /// Maps a canvas's pixels to palette levels `0..LEVELS` by how far their
-/// luma lies from the paper's towards the ink's.
+/// luma lies from the paper's towards the ink's, through a table on the
+/// 8-bit luma (a division per pixel would cost more than the rest).
 struct LevelMap {
     paper: i32,
     span: i32,
+    table: [u8; 256],
+}
+
+/// BT.601 luma of an sRGB triple in 8 bits, as the table indexes it.
+#[inline]
+fn luma8(p: &[u8]) -> usize {
+    ((77 * p[0] as u32 + 150 * p[1] as u32 + 29 * p[2] as u32 + 128) >> 8) as usize
 }
 
 impl LevelMap {
@@ -301,20 +309,25 @@ impl LevelMap {
             luma1000(ink[0], ink[1], ink[2]),
         );
         let span = if (p - i).abs() < 1000 { 1000 } else { p - i };
-        LevelMap { paper: p, span }
+        let top = (LEVELS - 1) as i32;
+        let mut table = [0u8; 256];
+        for (l, v) in table.iter_mut().enumerate() {
+            // round(top · (paper − l) / span), clamped to 0..=top.
+            let d = (p - 1000 * l as i32) * top;
+            *v = ((2 * d + span).div_euclid(2 * span)).clamp(0, top) as u8;
+        }
+        LevelMap {
+            paper: p,
+            span,
+            table,
+        }
     }
 
     /// The levels of an RGBA canvas (opaque, so premultiplied is straight)
     /// into `out`, reused.
     fn levels(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
-        let top = (LEVELS - 1) as i32;
         out.clear();
-        out.extend(pixmap.data().chunks_exact(4).map(|p| {
-            let d = (self.paper - luma1000(p[0], p[1], p[2])) * top;
-            // round(top · d / span), clamped to 0..=top, in integers.
-            let v = (2 * d + self.span) / (2 * self.span);
-            v.clamp(0, top) as u8
-        }));
+        out.extend(pixmap.data().chunks_exact(4).map(|p| self.table[luma8(p)]));
     }
 
     /// The ink set of a canvas: pixels at least half-way to the ink.

@@ -31,7 +31,12 @@ pub struct PortraitArgs {
     #[arg(short, long, value_name = "OUT.svg|OUT.png|OUT.html")]
     output: PathBuf,
     /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
+    #[arg(
+        short = 's',
+        long,
+        value_name = "NAME|FILE",
+        default_value = "line-drawing"
+    )]
     style: String,
     /// Also write the feature-line record as JSON.
     #[arg(long, value_name = "FLREC.json")]

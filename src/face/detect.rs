@@ -36,7 +36,10 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     };
     let model = rustface::read_model(std::io::Cursor::new(MODEL)).ok()?;
     let mut detector = rustface::create_detector_with_model(model);
-    detector.set_min_face_size(20);
+    // A face under a twentieth of the photo's longer side is too small to
+    // draw its lines; not searching for one skips the pyramid's largest
+    // (costliest) levels.
+    detector.set_min_face_size((img.width().max(img.height()) / 20).max(20));
     detector.set_score_thresh(2.0);
     detector.set_pyramid_scale_factor(0.8);
     detector.set_slide_window_step(4, 4);

@@ -275,7 +275,14 @@ pub fn encode_delta(
         }
     };
     frame.dispose = gif::DisposalMethod::Keep;
-    frame.make_lzw_pre_encoded();
+    // Our own LZW for our 5-bit alphabet (see `lzw`), with a dictionary
+    // kept per thread.
+    thread_local! {
+        static TABLE: std::cell::RefCell<Vec<u16>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    let mut data = Vec::with_capacity(frame.buffer.len() / 4);
+    TABLE.with(|t| super::lzw::compress(&frame.buffer, 5, &mut t.borrow_mut(), &mut data));
+    frame.buffer = std::borrow::Cow::Owned(data);
     Ok(EncodedFrame(frame))
 }
 

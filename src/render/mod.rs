@@ -10,6 +10,7 @@ pub mod font;
 pub mod gif;
 pub mod hatch;
 pub mod html;
+pub mod lzw;
 pub mod overlay;
 pub mod paint;
 pub mod plotter;
