@@ -127,10 +127,10 @@ fn svg_and_raster_renderers_agree() {
     }
 }
 
-/// Whether every number in `text` has at most two decimals, including
+/// Whether every number in `text` has at most `most` decimals, including
 /// numbers written without a leading zero (`.5`, `-.05`), as compact path
 /// data writes them.
-fn at_most_two_decimals(text: &str) -> Result<(), String> {
+fn at_most_decimals(text: &str, most: usize) -> Result<(), String> {
     let bytes = text.as_bytes();
     let mut i = 0;
     while i < bytes.len() {
@@ -139,7 +139,7 @@ fn at_most_two_decimals(text: &str) -> Result<(), String> {
                 .iter()
                 .take_while(|c| c.is_ascii_digit())
                 .count();
-            if digits > 2 {
+            if digits > most {
                 let end = (i + 1 + digits).min(text.len());
                 return Err(text[i.saturating_sub(8)..end].to_owned());
             }
@@ -151,13 +151,27 @@ fn at_most_two_decimals(text: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Path data (every `d="…"`) has at most one decimal, tenths of a photo
+/// pixel at 1×; every other number at most two.
+fn short_numbers(text: &str) -> Result<(), String> {
+    at_most_decimals(text, 2)?;
+    for d in text.split(" d=\"").skip(1) {
+        at_most_decimals(&d[..d.find('"').unwrap_or(d.len())], 1)?;
+    }
+    Ok(())
+}
+
 #[test]
-fn two_decimals_are_checked_in_every_spelling() {
-    assert!(at_most_two_decimals("M1 2.25L.5-.05 3.1z").is_ok());
-    assert!(at_most_two_decimals("M1 2L.125 3").is_err());
-    assert!(at_most_two_decimals("l-.005 1").is_err());
-    assert!(at_most_two_decimals("h12.345").is_err());
-    assert!(at_most_two_decimals("v1.").is_ok());
+fn decimals_are_checked_in_every_spelling() {
+    assert!(at_most_decimals("M1 2.25L.5-.05 3.1z", 2).is_ok());
+    assert!(at_most_decimals("M1 2L.125 3", 2).is_err());
+    assert!(at_most_decimals("l-.005 1", 2).is_err());
+    assert!(at_most_decimals("h12.345", 2).is_err());
+    assert!(at_most_decimals("v1.", 2).is_ok());
+    assert!(at_most_decimals("m1.5.5-2.5", 1).is_ok());
+    assert!(at_most_decimals("m1.5.25", 1).is_err());
+    assert!(short_numbers(r#"<path d="m1 2.5" stroke-width="1.25"/>"#).is_ok());
+    assert!(short_numbers(r#"<path d="m1 2.25" stroke-width="1.25"/>"#).is_err());
 }
 
 #[test]
@@ -173,8 +187,8 @@ fn svg_has_windows_lengths_and_short_numbers() {
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("viewBox=\"0 0 512 600\""));
     assert!(text.contains("<g id=\"lines\""), "the line layer");
-    if let Err(e) = at_most_two_decimals(&text) {
-        panic!("a number with more than two decimals: {e}");
+    if let Err(e) = short_numbers(&text) {
+        panic!("a number with too many decimals: {e}");
     }
     // Without a line layer (two-tone), every line of the record is drawn,
     // as a stroke of its window carrying its length.
@@ -193,8 +207,8 @@ fn svg_has_windows_lengths_and_short_numbers() {
     for id in ["base", "LE", "RE", "LC", "RC", "FH"] {
         assert!(text.contains(&format!("<g id=\"{id}\"")), "group {id}");
     }
-    if let Err(e) = at_most_two_decimals(&text) {
-        panic!("a number with more than two decimals: {e}");
+    if let Err(e) = short_numbers(&text) {
+        panic!("a number with too many decimals: {e}");
     }
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rec_path).unwrap()).unwrap();

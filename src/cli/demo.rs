@@ -10,6 +10,7 @@ use linemorph::face::regions_json;
 use linemorph::portrait::{
     analyze, line_art_scene, portrait_drawing, style_lod, Analysis, AnalysisOptions,
 };
+use linemorph::render::drawing::decimals_for;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
@@ -103,6 +104,8 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
             let (rec, drawing) = portrait_drawing(analysis, &lod, &style);
             lines = rec.lines.len();
             let view = View::whole(w, h);
+            // Rounded as the SVG writes it, so the PNG draws the same points.
+            let drawing = drawing.rounded(decimals_for(view.zoom));
             write_atomic(
                 &out(format!("{stem}.{style_name}.svg")),
                 to_svg(&drawing, view).as_bytes(),

@@ -7,12 +7,12 @@ use clap::Args;
 
 use linemorph::portrait::{analyze, line_art_scene, portrait_scene, style_lod, styled_record};
 use linemorph::raster::Bitmap;
-use linemorph::render::drawing::Drawing;
+use linemorph::render::drawing::{decimals_for, Drawing};
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::plotter::{order, pen_lines, place, plotter_svg, travel, Order, Paper};
 use linemorph::render::styling::style_scene;
-use linemorph::render::svg::to_svg;
+use linemorph::render::svg::{to_svg, to_svg_at};
 use linemorph::render::{render_two_tone, View};
 use linemorph::scene::Scene;
 use linemorph::style::Style;
@@ -278,6 +278,13 @@ fn drawing_bytes(
     thresholds: [f32; 5],
 ) -> Result<Vec<u8>, CliError> {
     let (w, h) = (drawing.width, drawing.height);
+    // Rounded once to what the output shows, so the SVG and the PNG of
+    // one view draw the same points.
+    let decimals = match kind {
+        Kind::Html => 2,
+        _ => decimals_for(view.zoom),
+    };
+    let drawing = &drawing.rounded(decimals);
     let bytes = match kind {
         Kind::Html => {
             let title = a
@@ -286,7 +293,9 @@ fn drawing_bytes(
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            viewer_html(&title, &to_svg(drawing, View::whole(w, h)), thresholds).into_bytes()
+            // The viewer zooms in: two decimals keep 0.1 px up to 10×.
+            let svg = to_svg_at(drawing, View::whole(w, h), decimals);
+            viewer_html(&title, &svg, thresholds).into_bytes()
         }
         Kind::Svg => to_svg(drawing, view).into_bytes(),
         Kind::Png => match two_tone {

@@ -132,6 +132,32 @@ pub struct Drawing {
     pub layers: Vec<Layer>,
 }
 
+impl Drawing {
+    /// The drawing with every coordinate rounded to `decimals` decimals
+    /// (at most four), as [`path_data_at`] writes it. Writing a rounded
+    /// drawing at the same precision changes nothing more, so an SVG and a
+    /// raster made from one rounded drawing show the same geometry, point
+    /// for point; rounding at [`decimals_for`] the output's zoom moves no
+    /// point by more than 0.05 output pixels. Cost: linear in the points.
+    pub fn rounded(&self, decimals: u32) -> Drawing {
+        let scale = 10f64.powi(decimals.min(4) as i32);
+        let r = |p: Point| p.map(|v| (steps(v, scale) as f64 / scale) as f32);
+        let mut out = self.clone();
+        for item in out.layers.iter_mut().flat_map(|l| l.items.iter_mut()) {
+            for sp in &mut item.paths {
+                sp.start = r(sp.start);
+                for seg in &mut sp.segs {
+                    *seg = match *seg {
+                        Seg::Line(p) => Seg::Line(r(p)),
+                        Seg::Cubic(a, b, c) => Seg::Cubic(r(a), r(b), r(c)),
+                    };
+                }
+            }
+        }
+        out
+    }
+}
+
 /// Appends `v` with at most two decimals and no trailing zeros (`12`,
 /// `12.5`, `-0.25`), the form SVG path data and attributes use here.
 pub fn push_num(out: &mut String, v: f32) {
@@ -142,28 +168,56 @@ pub fn push_num(out: &mut String, v: f32) {
     out.push_str(s);
 }
 
-/// SVG path data of sub-paths in its compact form: coordinates rounded to
-/// hundredths of a pixel, then written relative to the current point
-/// (`m`, `l`, `c`, `z`; the first move absolute), with a repeated command
-/// letter left out and no separator where the grammar needs none (`c.5-1`,
-/// `.5.25`). Each offset is the difference of two *rounded* absolute
-/// positions, so reading the path back gives every point to within 0.005
-/// px with no drift along the path. Because the offsets are linear in the
-/// points, two paths of the same structure interpolate (SMIL `d`) exactly
-/// as their absolute forms would. Cost: linear in the segments.
+/// The decimals path data needs at `zoom` output pixels per viewBox unit:
+/// enough that rounding moves no point by more than 0.05 output pixels
+/// (steps of 0.1 px, invisible to an anti-aliasing rasterizer), so one
+/// decimal at 1×, two from 1× up to 10×, none at a tenth or less; at most
+/// four. Non-finite or non-positive zooms get one.
+pub fn decimals_for(zoom: f32) -> u32 {
+    if !(zoom.is_finite() && zoom > 0.0) {
+        return 1;
+    }
+    // Zooms a hair over a power of ten (float noise) do not ask for more.
+    let d = ((zoom as f64 * 10.0).log10() - 1e-6).ceil();
+    d.clamp(0.0, 4.0) as u32
+}
+
+/// SVG path data of sub-paths at one decimal (tenths of a pixel, what a
+/// drawing at its own size needs: [`decimals_for`] of 1). See
+/// [`path_data_at`].
 pub fn path_data(paths: &[SubPath]) -> String {
-    let q = |p: Point| [hundredths(p[0]), hundredths(p[1])];
-    let mut w = PathWriter::default();
+    path_data_at(paths, 1)
+}
+
+/// SVG path data of sub-paths in its compact form: coordinates rounded to
+/// `decimals` decimals (at most four), then written relative to the
+/// current point (`m`, `l`, `c`, `z`), with a repeated command letter left
+/// out, the `l` after a move left out (pairs after a move are lines), and
+/// no separator where the grammar needs none (`c.5-1`, `.5.5`). The first
+/// move is a relative `m` too, which the grammar reads as absolute.
+///
+/// Which commands are written depends only on the structure (the kinds of
+/// the segments and which sub-paths close), never on the numbers: no `h`,
+/// `v` or `s`, nothing dropped for being zero. So two paths of the same
+/// structure have the same command list, which SMIL needs to interpolate
+/// `d`; and because every offset is linear in the points, they interpolate
+/// exactly as their absolute forms would. Each offset is the difference of
+/// two *rounded* absolute positions, so reading the path back gives every
+/// point to within half a step with no drift along the path.
+/// Cost: linear in the segments.
+pub fn path_data_at(paths: &[SubPath], decimals: u32) -> String {
+    let decimals = decimals.min(4);
+    let scale = 10f64.powi(decimals as i32);
+    let q = |p: Point| [steps(p[0], scale), steps(p[1], scale)];
+    let mut w = PathWriter {
+        decimals,
+        ..PathWriter::default()
+    };
     let mut cur = [0i64, 0];
-    for (i, sp) in paths.iter().enumerate() {
+    for sp in paths {
         let start = q(sp.start);
-        if i == 0 {
-            w.command('M');
-            w.pair(start);
-        } else {
-            w.command('m');
-            w.pair([start[0] - cur[0], start[1] - cur[1]]);
-        }
+        w.command('m');
+        w.pair([start[0] - cur[0], start[1] - cur[1]]);
         cur = start;
         for seg in &sp.segs {
             match *seg {
@@ -192,10 +246,11 @@ pub fn path_data(paths: &[SubPath]) -> String {
     w.out
 }
 
-/// `v` in hundredths, rounded half away from zero; non-finite values
-/// (never produced by the fit) become 0 rather than an invalid path.
-fn hundredths(v: f32) -> i64 {
-    let r = (v as f64 * 100.0).round();
+/// `v` in steps of `1 / scale`, rounded half away from zero; non-finite
+/// values (never produced by the fit) become 0 rather than an invalid
+/// path.
+fn steps(v: f32, scale: f64) -> i64 {
+    let r = (v as f64 * scale).round();
     if r.is_finite() {
         r.clamp(-1e15, 1e15) as i64
     } else {
@@ -207,8 +262,10 @@ fn hundredths(v: f32) -> i64 {
 #[derive(Default)]
 struct PathWriter {
     out: String,
-    /// The last command letter written (a repeat is implicit, except
-    /// after a move, where pairs would mean lines).
+    /// Decimals of the numbers given to [`PathWriter::number`].
+    decimals: u32,
+    /// The last command letter in effect (a repeat is implicit; so is an
+    /// `l` after an `m`, whose further pairs are lines).
     last: Option<char>,
     /// Whether the last thing written is a number, and whether it has a
     /// decimal point (then a following `.5` needs no separator).
@@ -217,7 +274,7 @@ struct PathWriter {
 
 impl PathWriter {
     fn command(&mut self, c: char) {
-        let implicit = self.last == Some(c) && !matches!(c, 'm' | 'M' | 'z');
+        let implicit = self.last == Some(c) && !matches!(c, 'm' | 'z');
         if !implicit {
             self.out.push(c);
             self.after_number = None;
@@ -228,11 +285,17 @@ impl PathWriter {
     fn pair(&mut self, p: [i64; 2]) {
         self.number(p[0]);
         self.number(p[1]);
+        // Pairs after a move's first are lines.
+        if self.last == Some('m') {
+            self.last = Some('l');
+        }
     }
 
-    /// One number given in hundredths: `-1.5`, `.25`, `-.05`, `3`.
+    /// One number given in steps of `10^-decimals`: `-1.5`, `.25`, `-.05`,
+    /// `3`, with no trailing zeros.
     fn number(&mut self, n: i64) {
-        let (int, frac) = (n.unsigned_abs() / 100, n.unsigned_abs() % 100);
+        let unit = 10u64.pow(self.decimals);
+        let (int, mut frac) = (n.unsigned_abs() / unit, n.unsigned_abs() % unit);
         let mut s = String::new();
         if n < 0 {
             s.push('-');
@@ -241,12 +304,13 @@ impl PathWriter {
             s.push_str(&int.to_string());
         }
         if frac > 0 {
-            s.push('.');
-            if frac % 10 == 0 {
-                s.push(char::from(b'0' + (frac / 10) as u8));
-            } else {
-                s.push_str(&format!("{frac:02}"));
+            let mut digits = self.decimals as usize;
+            while frac % 10 == 0 {
+                frac /= 10;
+                digits -= 1;
             }
+            s.push('.');
+            s.push_str(&format!("{frac:0digits$}"));
         }
         let needs_space = match self.after_number {
             None => false,
@@ -287,26 +351,85 @@ mod tests {
         p.data().points().iter().map(|p| [p.x, p.y]).collect()
     }
 
-    proptest::proptest! {
-        /// Relative, compact path data reads back (usvg) to every rounded
-        /// absolute point, with no drift however long the path.
-        #[test]
-        fn compact_path_data_reads_back_exactly(
-            subs in proptest::collection::vec(
-                (
-                    proptest::collection::vec(
-                        (proptest::bool::ANY, proptest::collection::vec(-300.0f32..900.0, 6)),
-                        1..40,
+    /// The command letters of path data, implicit repeats spelled out (a
+    /// pair after a move's first is a line): what SMIL compares.
+    fn commands(d: &str) -> Vec<char> {
+        let mut out = Vec::new();
+        let (mut cmd, mut numbers) = (' ', 0usize);
+        let per = |c: char| match c {
+            'c' | 'C' => 6,
+            'z' | 'Z' => 0,
+            _ => 2,
+        };
+        let b = d.as_bytes();
+        let mut i = 0;
+        while i < b.len() {
+            let c = b[i] as char;
+            if c.is_ascii_alphabetic() {
+                cmd = c;
+                numbers = 0;
+                if per(c) == 0 {
+                    out.push(c);
+                }
+                i += 1;
+            } else if c == '-' || c == '.' || c.is_ascii_digit() {
+                // One number: sign, digits, at most one dot.
+                let mut j = i + 1;
+                let mut dot = c == '.';
+                while j < b.len() && (b[j].is_ascii_digit() || (b[j] == b'.' && !dot)) {
+                    dot |= b[j] == b'.';
+                    j += 1;
+                }
+                if numbers % per(cmd) == 0 {
+                    let implied = match cmd {
+                        'm' if numbers > 0 => 'l',
+                        'M' if numbers > 0 => 'L',
+                        c => c,
+                    };
+                    out.push(implied);
+                }
+                numbers += 1;
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        out
+    }
+
+    fn points_of(paths: &[SubPath]) -> Vec<[f32; 2]> {
+        let mut want = Vec::new();
+        for sp in paths {
+            want.push(sp.start);
+            for seg in &sp.segs {
+                match *seg {
+                    Seg::Line(p) => want.push(p),
+                    Seg::Cubic(a, b, c) => want.extend([a, b, c]),
+                }
+            }
+        }
+        want
+    }
+
+    fn sub_paths() -> impl proptest::strategy::Strategy<Value = Vec<SubPath>> {
+        use proptest::prelude::*;
+        proptest::collection::vec(
+            (
+                proptest::collection::vec(
+                    (
+                        any::<bool>(),
+                        proptest::collection::vec(-300.0f32..900.0, 6),
                     ),
-                    proptest::bool::ANY,
-                    -300.0f32..900.0,
-                    -300.0f32..900.0,
+                    1..40,
                 ),
-                1..5,
-            )
-        ) {
-            let paths: Vec<SubPath> = subs
-                .iter()
+                any::<bool>(),
+                -300.0f32..900.0,
+                -300.0f32..900.0,
+            ),
+            1..5,
+        )
+        .prop_map(|subs| {
+            subs.iter()
                 .map(|(segs, closed, x, y)| SubPath {
                     start: [*x, *y],
                     segs: segs
@@ -321,26 +444,141 @@ mod tests {
                         .collect(),
                     closed: *closed,
                 })
-                .collect();
-            let mut want = Vec::new();
-            for sp in &paths {
-                want.push(sp.start);
-                for seg in &sp.segs {
-                    match *seg {
-                        Seg::Line(p) => want.push(p),
-                        Seg::Cubic(a, b, c) => want.extend([a, b, c]),
-                    }
-                }
+                .collect()
+        })
+    }
+
+    /// The same structure with other numbers: every point moved by its own
+    /// offset, some of them onto 0 or onto the previous point.
+    fn reshaped(paths: &[SubPath], k: u32) -> Vec<SubPath> {
+        let mut n = k;
+        let mut f = |p: Point| {
+            n = n.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            match n >> 28 {
+                0..=2 => [0.0, 0.0],
+                3..=4 => [p[0], 0.0],
+                _ => [p[0] + (n % 97) as f32 - 48.0, p[1] - (n % 31) as f32],
             }
+        };
+        paths
+            .iter()
+            .map(|sp| SubPath {
+                start: f(sp.start),
+                segs: sp
+                    .segs
+                    .iter()
+                    .map(|s| match *s {
+                        Seg::Line(p) => Seg::Line(f(p)),
+                        Seg::Cubic(a, b, c) => Seg::Cubic(f(a), f(b), f(c)),
+                    })
+                    .collect(),
+                closed: sp.closed,
+            })
+            .collect()
+    }
+
+    proptest::proptest! {
+        /// Relative, compact path data reads back (usvg) to every rounded
+        /// absolute point, with no drift however long the path: within
+        /// 0.05 px of the drawing's own point at one decimal, within half
+        /// a step at every other precision.
+        #[test]
+        fn compact_path_data_reads_back_exactly(paths in sub_paths(), decimals in 0u32..4) {
+            let want = points_of(&paths);
             let got = read_back(&path_data(&paths));
             proptest::prop_assert_eq!(got.len(), want.len());
             for (g, w) in got.iter().zip(&want) {
                 for i in 0..2 {
-                    let r = (w[i] as f64 * 100.0).round() / 100.0;
-                    proptest::prop_assert!((g[i] as f64 - r).abs() < 2e-3, "{g:?} vs {w:?}");
+                    let r = (w[i] as f64 * 10.0).round() / 10.0;
+                    proptest::prop_assert!((g[i] as f64 - r).abs() < 1e-3, "{g:?} vs {w:?}");
+                    proptest::prop_assert!((g[i] - w[i]).abs() <= 0.05 + 1e-3, "{g:?} vs {w:?}");
+                }
+            }
+            let got = read_back(&path_data_at(&paths, decimals));
+            let half = 0.5 * 10f64.powi(-(decimals as i32));
+            proptest::prop_assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                for i in 0..2 {
+                    proptest::prop_assert!(
+                        (g[i] as f64 - w[i] as f64).abs() <= half + 1e-3,
+                        "{g:?} vs {w:?} at {decimals} decimals"
+                    );
                 }
             }
         }
+
+        /// Two keyframes of one structure have the same command list
+        /// whatever their numbers (zeros and repeated points included), and
+        /// it is the structure's: one `m` per sub-path, a letter per segment,
+        /// `z` where it closes.
+        #[test]
+        fn keyframes_of_one_structure_have_the_same_commands(paths in sub_paths(), k in 0u32..1000) {
+            let other = reshaped(&paths, k);
+            let mut want = Vec::new();
+            for sp in &paths {
+                want.push('m');
+                for s in &sp.segs {
+                    want.push(match s { Seg::Line(_) => 'l', Seg::Cubic(..) => 'c' });
+                }
+                if sp.closed {
+                    want.push('z');
+                }
+            }
+            proptest::prop_assert_eq!(&commands(&path_data(&paths)), &want);
+            proptest::prop_assert_eq!(&commands(&path_data(&other)), &want);
+            proptest::prop_assert_eq!(&commands(&path_data_at(&other, 0)), &want);
+        }
+    }
+
+    #[test]
+    fn command_lists_are_read_as_smil_reads_them() {
+        assert_eq!(
+            commands("m1 2 3 4c1 2 3 4 5 6 7 8 9 10 11 12z"),
+            ['m', 'l', 'c', 'c', 'z']
+        );
+        assert_eq!(commands("m.5.5-1-1l2 2"), ['m', 'l', 'l']);
+    }
+
+    proptest::proptest! {
+        /// A rounded drawing writes the same path data as the drawing.
+        #[test]
+        fn rounding_first_changes_no_path_data(paths in sub_paths(), decimals in 0u32..5) {
+            let d = Drawing {
+                width: 10,
+                height: 10,
+                paper: [255; 3],
+                layers: vec![Layer {
+                    id: "base".into(),
+                    items: vec![Item {
+                        paths: paths.clone(),
+                        paint: Paint::Fill { even_odd: false },
+                        color: [0; 3],
+                        opacity: 1.0,
+                        window: None,
+                        length: None,
+                    }],
+                }],
+            };
+            let r = d.rounded(decimals);
+            proptest::prop_assert_eq!(
+                path_data_at(&r.layers[0].items[0].paths, decimals),
+                path_data_at(&paths, decimals)
+            );
+        }
+    }
+
+    #[test]
+    fn decimals_follow_the_zoom() {
+        assert_eq!(decimals_for(1.0), 1);
+        assert_eq!(decimals_for(0.5), 1);
+        assert_eq!(decimals_for(0.1), 0);
+        assert_eq!(decimals_for(0.01), 0);
+        assert_eq!(decimals_for(2.0), 2);
+        assert_eq!(decimals_for(10.0), 2);
+        assert_eq!(decimals_for(64.0), 3);
+        assert_eq!(decimals_for(1e9), 4);
+        assert_eq!(decimals_for(f32::NAN), 1);
+        assert_eq!(decimals_for(-1.0), 1);
     }
 
     #[test]
@@ -371,20 +609,26 @@ mod tests {
         };
         let sp = SubPath::from_cubics(&[c], true).unwrap();
         let line = SubPath::from_points(&[[5.0, 5.0], [6.5, 5.0]], false).unwrap();
-        assert_eq!(path_data(&[sp, line]), "M0 0c1 0 2 1 2 2zm5 5l1.5 0");
+        assert_eq!(path_data(&[sp, line]), "m0 0c1 0 2 1 2 2zm5 5 1.5 0");
         let wiggle = SubPath {
-            start: [10.004, -0.5],
+            start: [10.25, -0.5],
             segs: vec![
-                Seg::Cubic([10.5, -0.25], [9.95, 0.0], [10.0, 0.05]),
+                Seg::Cubic([10.5, -0.25], [9.75, 0.0], [10.0, 0.25]),
                 Seg::Cubic([10.0, 0.1], [11.0, 0.1], [12.0, 0.0]),
                 Seg::Line([12.0, 3.0]),
                 Seg::Line([11.0, 3.0]),
             ],
             closed: false,
         };
+        // Rounded to tenths first, half away from zero (10.25 -> 10.3,
+        // -0.25 -> -0.3), then differenced.
         assert_eq!(
-            path_data(&[wiggle]),
-            "M10-.5c.5.25-.05.5 0 .55 0 .05 1 .05 2-.05l0 3-1 0"
+            path_data(std::slice::from_ref(&wiggle)),
+            "m10.3-.5c.2.2-.5.5-.3.8 0-.2 1-.2 2-.3l0 3-1 0"
+        );
+        assert_eq!(
+            path_data_at(&[wiggle], 2),
+            "m10.25-.5c.25.25-.5.5-.25.75 0-.15 1-.15 2-.25l0 3-1 0"
         );
     }
 }

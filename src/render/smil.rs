@@ -381,12 +381,12 @@ mod tests {
             repeat,
         };
         let once = animated_svg(&[(a.clone(), b.clone(), None)], timing(RepeatMode::Once));
-        assert!(once.contains(r#"d="M0 1l10 0""#), "{once}");
-        assert!(once.contains(r#"to="M0 9l10 0""#) && !once.contains("values="));
+        assert!(once.contains(r#"d="m0 1 10 0""#), "{once}");
+        assert!(once.contains(r#"to="m0 9 10 0""#) && !once.contains("values="));
         assert!(!once.contains("repeatCount"));
         let pp = animated_svg(&[(a, b, None)], timing(RepeatMode::PingPong));
         assert!(
-            pp.contains(r#"values="M0 1l10 0;M0 9l10 0;M0 1l10 0""#),
+            pp.contains(r#"values="m0 1 10 0;m0 9 10 0;m0 1 10 0""#),
             "{pp}"
         );
         assert!(pp.contains(r#"dur="4s""#));

@@ -5,7 +5,9 @@
 use svg::node::element::{Group, Path, Rectangle};
 use svg::Document;
 
-use super::drawing::{hex, path_data, push_num, Drawing, Item, LineCap, LineJoin, Paint};
+use super::drawing::{
+    decimals_for, hex, path_data_at, push_num, Drawing, Item, LineCap, LineJoin, Paint,
+};
 use super::raster::View;
 
 fn num(v: f32) -> String {
@@ -31,9 +33,15 @@ fn join_name(j: LineJoin) -> &'static str {
 }
 
 /// One `<path>` for an item, with only the attributes that differ from SVG's
-/// defaults.
+/// defaults, its path data at one decimal (a drawing at its own size).
 pub fn item_path(item: &Item) -> Path {
-    let mut p = Path::new().set("d", path_data(&item.paths));
+    item_path_at(item, 1)
+}
+
+/// [`item_path`] with path data at `decimals` decimals
+/// ([`decimals_for`] the output's zoom).
+pub fn item_path_at(item: &Item, decimals: u32) -> Path {
+    let mut p = Path::new().set("d", path_data_at(&item.paths, decimals));
     match item.paint {
         Paint::Fill { even_odd } => {
             p = p.set("fill", hex(item.color));
@@ -67,9 +75,17 @@ pub fn item_path(item: &Item) -> Path {
 }
 
 /// The SVG document of a drawing's `view`, as text: the `viewBox` is the
-/// view's region in photo pixels and `width`/`height` its output size.
-/// Cost: linear in the segments.
+/// view's region in photo pixels and `width`/`height` its output size;
+/// path data is rounded to what that size shows ([`decimals_for`] the
+/// view's zoom: tenths of a photo pixel at 1×). Cost: linear in the
+/// segments.
 pub fn to_svg(drawing: &Drawing, view: View) -> String {
+    to_svg_at(drawing, view, decimals_for(view.zoom))
+}
+
+/// [`to_svg`] with path data at `decimals` decimals (at most four), for a
+/// document that will be shown larger than its size, as the viewer's is.
+pub fn to_svg_at(drawing: &Drawing, view: View, decimals: u32) -> String {
     let (ow, oh) = view.output_size();
     let mut vb = String::new();
     for (i, v) in [view.x, view.y, view.w, view.h].into_iter().enumerate() {
@@ -95,7 +111,7 @@ pub fn to_svg(drawing: &Drawing, view: View) -> String {
         let mut g = Group::new().set("id", layer.id.as_str());
         for item in &layer.items {
             if !item.paths.is_empty() {
-                g = g.add(item_path(item));
+                g = g.add(item_path_at(item, decimals));
             }
         }
         doc = doc.add(g);
