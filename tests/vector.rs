@@ -1,6 +1,6 @@
 //! The vector portrait: the SVG parses back (usvg), renders (resvg) to what
-//! our tiny-skia renderer draws, and carries what viewers need; the traced
-//! two-tone fill matches the bitmap.
+//! our tiny-skia renderer draws, and carries what viewers need; the SVGZ is
+//! the SVG gzipped; the traced two-tone fill matches the bitmap.
 
 mod common;
 
@@ -229,6 +229,37 @@ fn svg_has_windows_lengths_and_short_numbers() {
     assert_eq!(drawn.len(), recorded.len(), "one stroke per line");
     for (d, r) in drawn.iter().zip(&recorded) {
         assert!((d - r).abs() <= 0.006, "drawn length {d}, recorded {r}");
+    }
+}
+
+/// `-o x.svgz` is `-o x.svg` gzipped, in every style.
+#[test]
+fn svgz_gunzips_to_the_svg() {
+    use std::io::Read;
+    let dir = scratch("svgz");
+    for style in ["line-drawing", "pen-and-ink", "two-tone"] {
+        let (svg, svgz) = (dir.join("p.svg"), dir.join("p.SVGZ"));
+        for out in [&svg, &svgz] {
+            run(&[
+                "portrait".as_ref(),
+                sample("grace_hopper.jpg").as_os_str(),
+                "--style".as_ref(),
+                style.as_ref(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ]);
+        }
+        let (text, z) = (
+            std::fs::read_to_string(&svg).unwrap(),
+            std::fs::read(&svgz).unwrap(),
+        );
+        let mut back = String::new();
+        flate2::read::GzDecoder::new(&z[..])
+            .read_to_string(&mut back)
+            .expect("a gzip stream");
+        assert!(back == text, "{style}: the .svgz holds another SVG");
+        eprintln!("{style}: SVG {} bytes, SVGZ {} bytes", text.len(), z.len());
+        assert!(z.len() * 2 < text.len(), "{style}: {} bytes", z.len());
     }
 }
 

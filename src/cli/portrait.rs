@@ -1,5 +1,5 @@
-//! `linemorph portrait`: the styled portrait as SVG or PNG, and optionally
-//! its FLRec.
+//! `linemorph portrait`: the styled portrait as SVG, SVGZ, PNG or a viewer
+//! page, and optionally its FLRec.
 
 use std::path::{Path, PathBuf};
 
@@ -12,7 +12,7 @@ use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::plotter::{order, pen_lines, place, plotter_svg, travel, Order, Paper};
 use linemorph::render::styling::style_scene;
-use linemorph::render::svg::{to_svg, to_svg_at};
+use linemorph::render::svg::{gzip, to_svg, to_svg_at};
 use linemorph::render::{render_two_tone, View};
 use linemorph::scene::Scene;
 use linemorph::style::Style;
@@ -27,8 +27,8 @@ use super::CliError;
 pub struct PortraitArgs {
     #[command(flatten)]
     photo: PhotoArgs,
-    /// Output file: .svg (vector), .png (raster) or .html (a viewer with pan, zoom and level of detail).
-    #[arg(short, long, value_name = "OUT.svg|OUT.png|OUT.html")]
+    /// Output file: .svg (vector), .svgz (gzipped SVG), .png (raster) or .html (a viewer with pan, zoom and level of detail).
+    #[arg(short, long, value_name = "OUT.svg|OUT.svgz|OUT.png|OUT.html")]
     output: PathBuf,
     /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
     #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
@@ -85,6 +85,7 @@ enum PlotOrder {
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
     Svg,
+    Svgz,
     Png,
     Html,
 }
@@ -97,11 +98,12 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
         .as_deref()
     {
         Some("svg") => Ok(Kind::Svg),
+        Some("svgz") => Ok(Kind::Svgz),
         Some("png") => Ok(Kind::Png),
         Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg, .png or .html".into(),
+            "unknown output type; name it .svg, .svgz, .png or .html".into(),
         )),
     }
 }
@@ -298,6 +300,7 @@ fn drawing_bytes(
             viewer_html(&title, &svg, thresholds).into_bytes()
         }
         Kind::Svg => to_svg(drawing, view).into_bytes(),
+        Kind::Svgz => gzip(&to_svg(drawing, view)),
         Kind::Png => match two_tone {
             Some(tt) => png_bytes(&render_two_tone(tt, view))?,
             None => {

@@ -118,3 +118,36 @@ pub fn to_svg_at(drawing: &Drawing, view: View, decimals: u32) -> String {
     }
     doc.to_string()
 }
+
+/// `text` gzipped, as an `.svgz` file holds an SVG document: best
+/// compression, no file name and a zero time stamp, so the same text always
+/// gives the same bytes. Path data compresses about fourfold. Cost: linear
+/// in the text (deflate at level 9, a few MB/s).
+pub fn gzip(text: &str) -> Vec<u8> {
+    use std::io::Write;
+    let mut enc = flate2::GzBuilder::new().write(Vec::new(), flate2::Compression::best());
+    // Writing to a Vec cannot fail.
+    let _ = enc.write_all(text.as_bytes());
+    enc.finish().unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gzip_round_trips_and_is_deterministic() {
+        use std::io::Read;
+        let text = "<svg xmlns=\"http://www.w3.org/2000/svg\"/>".repeat(100);
+        let z = gzip(&text);
+        assert_eq!(&z[..2], &[0x1f, 0x8b], "gzip magic");
+        assert!(z.len() < text.len() / 10);
+        let mut back = String::new();
+        flate2::read::GzDecoder::new(&z[..])
+            .read_to_string(&mut back)
+            .unwrap();
+        assert_eq!(back, text);
+        assert_eq!(gzip(&text), z);
+        assert!(!gzip("").is_empty());
+    }
+}
