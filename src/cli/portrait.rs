@@ -10,6 +10,7 @@ use linemorph::raster::Bitmap;
 use linemorph::render::drawing::{decimals_for, Drawing};
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::pdf::{drawing_pdf, PageSetup};
 use linemorph::render::plotter::{order, pen_lines, place, plotter_svg, travel, Order, Paper};
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::{gzip, to_svg, to_svg_at};
@@ -27,8 +28,8 @@ use super::CliError;
 pub struct PortraitArgs {
     #[command(flatten)]
     photo: PhotoArgs,
-    /// Output file: .svg (vector), .svgz (gzipped SVG), .png (raster) or .html (a viewer with pan, zoom and level of detail).
-    #[arg(short, long, value_name = "OUT.svg|OUT.svgz|OUT.png|OUT.html")]
+    /// Output file: .svg (vector), .svgz (gzipped SVG), .pdf (vector, for print), .png (raster) or .html (a viewer with pan, zoom and level of detail).
+    #[arg(short, long, value_name = "OUT.svg|OUT.svgz|OUT.pdf|OUT.png|OUT.html")]
     output: PathBuf,
     /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
     #[arg(long, value_name = "NAME|FILE", default_value = "line-drawing")]
@@ -58,12 +59,12 @@ pub struct PortraitArgs {
     /// Write a pen-plotter SVG: the lines a pen draws (no fills), in mm on --paper, one layer per pen colour, ordered to cut pen-up travel.
     #[arg(long)]
     plotter: bool,
-    /// Plotter paper: A3, A4, A5, Letter, Legal or WxHmm (turned to landscape for a wide photo).
-    #[arg(long, value_name = "SIZE", default_value = "A4", requires = "plotter")]
-    paper: String,
-    /// Plotter margin on every side, mm.
-    #[arg(long, value_name = "MM", default_value_t = 10.0, requires = "plotter")]
-    margin: f32,
+    /// Paper of the plotter SVG (default A4) or the PDF (default: the photo at 96 dpi): A3, A4, A5, Letter, Legal or WxHmm (turned to landscape for a wide photo).
+    #[arg(long, value_name = "SIZE")]
+    paper: Option<String>,
+    /// Margin on every side of the --paper sheet (default 10), or around the photo-sized PDF page (default 0), mm.
+    #[arg(long, value_name = "MM")]
+    margin: Option<f32>,
     /// Plotter pen width for the preview stroke, mm.
     #[arg(long, value_name = "MM", default_value_t = 0.3, requires = "plotter")]
     pen_width: f32,
@@ -86,6 +87,7 @@ enum PlotOrder {
 enum Kind {
     Svg,
     Svgz,
+    Pdf,
     Png,
     Html,
 }
@@ -99,13 +101,27 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
     {
         Some("svg") => Ok(Kind::Svg),
         Some("svgz") => Ok(Kind::Svgz),
+        Some("pdf") => Ok(Kind::Pdf),
         Some("png") => Ok(Kind::Png),
         Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg, .svgz, .png or .html".into(),
+            "unknown output type; name it .svg, .svgz, .pdf, .png or .html".into(),
         )),
     }
+}
+
+/// Photo pixels per inch of a PDF page without `--paper`: the CSS pixel,
+/// so one photo pixel is 0.75 pt.
+const PDF_DPI: f32 = 96.0;
+
+/// The `--paper` sheet with `margin` mm, or the usage error naming both.
+fn sheet(paper: &str, margin: f32) -> Result<Paper, CliError> {
+    Paper::parse(paper, margin).ok_or_else(|| {
+        CliError::usage(format!(
+            "--paper {paper} with --margin {margin}: name A3, A4, A5, Letter or Legal, or give WxHmm, with margins narrower than half the sheet"
+        ))
+    })
 }
 
 /// Runs `linemorph portrait`.
@@ -124,15 +140,37 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
                 a.pen_width
             )));
         }
-        Some(Paper::parse(&a.paper, a.margin).ok_or_else(|| {
-            CliError::usage(format!(
-                "--paper {} with --margin {}: name A3, A4, A5, Letter or Legal, or give WxHmm, with margins narrower than half the sheet",
-                a.paper, a.margin
-            ))
-        })?)
+        Some(sheet(
+            a.paper.as_deref().unwrap_or("A4"),
+            a.margin.unwrap_or(10.0),
+        )?)
     } else {
         None
     };
+    let page = if kind == Kind::Pdf {
+        match &a.paper {
+            Some(p) => PageSetup::Sheet(sheet(p, a.margin.unwrap_or(10.0))?),
+            None => {
+                let margin = a.margin.unwrap_or(0.0);
+                if !(0.0..=1000.0).contains(&margin) {
+                    return Err(CliError::usage(format!(
+                        "--margin must be within [0, 1000] mm, got {margin}"
+                    )));
+                }
+                PageSetup::Native {
+                    dpi: PDF_DPI,
+                    margin,
+                }
+            }
+        }
+    } else {
+        PageSetup::DEFAULT
+    };
+    if paper.is_none() && kind != Kind::Pdf && (a.paper.is_some() || a.margin.is_some()) {
+        return Err(CliError::usage(
+            "--paper and --margin apply to --plotter and to a .pdf output".into(),
+        ));
+    }
     if !(a.zoom > 0.0 && a.zoom <= 64.0) {
         return Err(CliError::usage(format!(
             "--zoom must be within (0, 64], got {}",
@@ -213,7 +251,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
             Some(paper) => plotter_bytes(&scene, &style, paper, &a),
             None => {
                 let drawing = style_scene(&scene, &style);
-                drawing_bytes(&a, kind, &drawing, view, (ow, oh), None, thresholds)?
+                drawing_bytes(&a, kind, &drawing, view, None, thresholds, page)?
             }
         };
         return write_atomic(&a.output, &bytes);
@@ -226,7 +264,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         None => {
             let drawing = style_scene(&scene, &style);
             let two_tone = a.no_details.then_some(&analysis.two_tone);
-            drawing_bytes(&a, kind, &drawing, view, (ow, oh), two_tone, thresholds)?
+            drawing_bytes(&a, kind, &drawing, view, two_tone, thresholds, page)?
         }
     };
     // The portrait and its record are renamed into place together.
@@ -268,16 +306,17 @@ fn plotter_bytes(scene: &Scene, style: &Style, paper: &Paper, a: &PortraitArgs) 
 }
 
 /// The drawing encoded as the output asks: the viewer page (with the level
-/// of detail `thresholds`), the SVG of `view`, or its PNG (exactly the
-/// `two_tone` bitmap when given, for `--no-details`).
+/// of detail `thresholds`), the SVG or SVGZ of `view`, the PDF of the whole
+/// drawing laid out on `page`, or the PNG of `view` (exactly the `two_tone`
+/// bitmap when given, for `--no-details`).
 fn drawing_bytes(
     a: &PortraitArgs,
     kind: Kind,
     drawing: &Drawing,
     view: View,
-    (ow, oh): (u32, u32),
     two_tone: Option<&Bitmap>,
     thresholds: [f32; 5],
+    page: PageSetup,
 ) -> Result<Vec<u8>, CliError> {
     let (w, h) = (drawing.width, drawing.height);
     // Rounded once to what the output shows, so the SVG and the PNG of
@@ -301,11 +340,14 @@ fn drawing_bytes(
         }
         Kind::Svg => to_svg(drawing, view).into_bytes(),
         Kind::Svgz => gzip(&to_svg(drawing, view)),
+        Kind::Pdf => drawing_pdf(drawing, page),
         Kind::Png => match two_tone {
             Some(tt) => png_bytes(&render_two_tone(tt, view))?,
             None => {
-                let pixmap = render_drawing(drawing, view)
-                    .ok_or_else(|| CliError::usage(format!("cannot render a {ow}×{oh} image")))?;
+                let pixmap = render_drawing(drawing, view).ok_or_else(|| {
+                    let (ow, oh) = view.output_size();
+                    CliError::usage(format!("cannot render a {ow}×{oh} image"))
+                })?;
                 png_bytes(&to_rgb(&pixmap))?
             }
         },

@@ -1,9 +1,10 @@
 //! Pictures. The vector path: a [`crate::scene::Scene`] is styled into a
-//! [`drawing::Drawing`] ([`styling`]), which is written as SVG ([`svg`]) or
-//! rendered with tiny-skia ([`paint`]). Also the analysis pictures: the
-//! portrait raster of the two-tone bitmap and tracked lines ([`raster`]),
-//! the regions overlay and the edge-operator contact sheet. Each returns its
-//! result in memory; writing files is the caller's business.
+//! [`drawing::Drawing`] ([`styling`]), which is written as SVG ([`svg`]),
+//! rendered with tiny-skia ([`paint`]) or written as a print PDF ([`pdf`]).
+//! Also the analysis pictures: the portrait raster of the two-tone bitmap
+//! and tracked lines ([`raster`]), the regions overlay and the edge-operator
+//! contact sheet. Each returns its result in memory; writing files is the
+//! caller's business.
 
 pub mod drawing;
 pub mod font;
@@ -12,6 +13,7 @@ pub mod hatch;
 pub mod html;
 pub mod overlay;
 pub mod paint;
+pub mod pdf;
 pub mod plotter;
 pub mod raster;
 pub mod sheet;
