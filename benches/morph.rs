@@ -68,5 +68,38 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// Two expressions of one face, upscaled to 1024 px wide as a user's photos
+/// would be.
+fn expression(name: &str) -> linemorph::Portrait {
+    let path = format!("{}/samples/{name}", env!("CARGO_MANIFEST_DIR"));
+    let rgb = image::open(path).expect("bundled sample").to_rgb8();
+    linemorph::Portrait::from_photo(&resize(&rgb, 1024, 576, FilterType::CatmullRom))
+}
+
+/// The frames of a whole animation, once the portraits are analysed: 61
+/// frames of 1024×576 to a GIF, with strokes moving and with pixels
+/// moving (the paper's mode); compare with `shared/peers/ref_morph.py`.
+fn frames(c: &mut Criterion) {
+    use linemorph::{Animation, AnimationOptions, MorphMode, Shade};
+    let keys = [expression("woman_crying.png"), expression("woman_smile.png")];
+    let style = linemorph::style::Style::default();
+    let mut group = c.benchmark_group("animation-1024");
+    group.sample_size(10);
+    for (name, mode) in [
+        ("61 frames strokes -> gif", MorphMode::Strokes),
+        ("61 frames pixels -> gif", MorphMode::Pixels(Shade::Bilevel)),
+    ] {
+        let opts = AnimationOptions {
+            mode,
+            ..AnimationOptions::default()
+        };
+        let anim = Animation::from_portraits(&keys, &style, opts, true).expect("animates");
+        group.bench_function(name, |b| {
+            b.iter(|| anim.gif(Vec::new(), &mut |_| {}).expect("encodes"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, frames);
 criterion_main!(benches);

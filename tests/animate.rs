@@ -331,16 +331,19 @@ fn bad_animation_requests_are_refused() {
 }
 
 /// The product's promise: an animated SVG weighs a fraction of the GIF of
-/// the same morph. Sizes of the demo pair (default k = 60, loop), in each
-/// built-in style, measured in the same run.
+/// the same morph, and a fraction again gzipped, as a web server sends it.
+/// Sizes of the demo pair (default k = 60, loop), in each built-in style,
+/// measured in the same run. The GIF holds only what changes from frame
+/// to frame.
 #[test]
 fn animated_svg_is_a_fraction_of_the_gif() {
     let dir = scratch("sizes");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
-    for (style, most) in [
-        ("line-drawing", 0.25),
-        ("pen-and-ink", 0.3),
-        ("two-tone", 0.25),
+    let mut failed = Vec::new();
+    for (style, most, most_gz) in [
+        ("line-drawing", 0.3, 0.07),
+        ("pen-and-ink", 0.28, 0.07),
+        ("two-tone", 0.35, 0.06),
     ] {
         let size = |name: &str| {
             let out = dir.join(name);
@@ -348,22 +351,26 @@ fn animated_svg_is_a_fraction_of_the_gif() {
                 os("animate"),
                 a.as_os_str(),
                 b.as_os_str(),
-                os("--style"),
+                os("-s"),
                 os(style),
                 os("-o"),
                 out.as_os_str(),
             ]);
             std::fs::metadata(&out).unwrap().len() as f64
         };
-        let (svg, gif) = (size("m.svg"), size("m.gif"));
-        let ratio = svg / gif;
+        let (svg, svgz, gif) = (size("m.svg"), size("m.svgz"), size("m.gif"));
+        let (ratio, ratio_gz) = (svg / gif, svgz / gif);
         eprintln!(
-            "{style}: animated SVG {:.0} KB, GIF {:.0} KB, ratio {ratio:.3}",
+            "{style}: animated SVG {:.0} KB, gzipped {:.0} KB, GIF {:.0} KB; ratios {ratio:.3}, {ratio_gz:.3}",
             svg / 1e3,
+            svgz / 1e3,
             gif / 1e3
         );
-        assert!(ratio <= most, "{style}: SVG/GIF = {ratio:.3}");
+        if ratio > most || ratio_gz > most_gz {
+            failed.push(format!("{style}: SVG/GIF = {ratio:.3}, SVGZ/GIF = {ratio_gz:.3}"));
+        }
     }
+    assert!(failed.is_empty(), "{failed:?}");
 }
 
 /// A GIF's frames as shown: each frame's rectangle drawn over the last,

@@ -1,6 +1,6 @@
 //! The vector portrait: the SVG parses back (usvg), renders (resvg) to what
-//! our tiny-skia renderer draws, and carries what viewers need; the traced
-//! two-tone fill matches the bitmap.
+//! our tiny-skia renderer draws, and carries what viewers need; the SVGZ is
+//! the SVG gzipped; the traced two-tone fill matches the bitmap.
 
 mod common;
 
@@ -127,10 +127,10 @@ fn svg_and_raster_renderers_agree() {
     }
 }
 
-/// Whether every number in `text` has at most two decimals, including
+/// Whether every number in `text` has at most `most` decimals, including
 /// numbers written without a leading zero (`.5`, `-.05`), as compact path
 /// data writes them.
-fn at_most_two_decimals(text: &str) -> Result<(), String> {
+fn at_most_decimals(text: &str, most: usize) -> Result<(), String> {
     let bytes = text.as_bytes();
     let mut i = 0;
     while i < bytes.len() {
@@ -139,7 +139,7 @@ fn at_most_two_decimals(text: &str) -> Result<(), String> {
                 .iter()
                 .take_while(|c| c.is_ascii_digit())
                 .count();
-            if digits > 2 {
+            if digits > most {
                 let end = (i + 1 + digits).min(text.len());
                 return Err(text[i.saturating_sub(8)..end].to_owned());
             }
@@ -151,13 +151,27 @@ fn at_most_two_decimals(text: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Path data (every `d="…"`) has at most one decimal, tenths of a photo
+/// pixel at 1×; every other number at most two.
+fn short_numbers(text: &str) -> Result<(), String> {
+    at_most_decimals(text, 2)?;
+    for d in text.split(" d=\"").skip(1) {
+        at_most_decimals(&d[..d.find('"').unwrap_or(d.len())], 1)?;
+    }
+    Ok(())
+}
+
 #[test]
-fn two_decimals_are_checked_in_every_spelling() {
-    assert!(at_most_two_decimals("M1 2.25L.5-.05 3.1z").is_ok());
-    assert!(at_most_two_decimals("M1 2L.125 3").is_err());
-    assert!(at_most_two_decimals("l-.005 1").is_err());
-    assert!(at_most_two_decimals("h12.345").is_err());
-    assert!(at_most_two_decimals("v1.").is_ok());
+fn decimals_are_checked_in_every_spelling() {
+    assert!(at_most_decimals("M1 2.25L.5-.05 3.1z", 2).is_ok());
+    assert!(at_most_decimals("M1 2L.125 3", 2).is_err());
+    assert!(at_most_decimals("l-.005 1", 2).is_err());
+    assert!(at_most_decimals("h12.345", 2).is_err());
+    assert!(at_most_decimals("v1.", 2).is_ok());
+    assert!(at_most_decimals("m1.5.5-2.5", 1).is_ok());
+    assert!(at_most_decimals("m1.5.25", 1).is_err());
+    assert!(short_numbers(r#"<path d="m1 2.5" stroke-width="1.25"/>"#).is_ok());
+    assert!(short_numbers(r#"<path d="m1 2.25" stroke-width="1.25"/>"#).is_err());
 }
 
 #[test]
@@ -173,8 +187,8 @@ fn svg_has_windows_lengths_and_short_numbers() {
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("viewBox=\"0 0 512 600\""));
     assert!(text.contains("<g id=\"lines\""), "the line layer");
-    if let Err(e) = at_most_two_decimals(&text) {
-        panic!("a number with more than two decimals: {e}");
+    if let Err(e) = short_numbers(&text) {
+        panic!("a number with too many decimals: {e}");
     }
     // Without a line layer (two-tone), every line of the record is drawn,
     // as a stroke of its window carrying its length.
@@ -193,8 +207,8 @@ fn svg_has_windows_lengths_and_short_numbers() {
     for id in ["base", "LE", "RE", "LC", "RC", "FH"] {
         assert!(text.contains(&format!("<g id=\"{id}\"")), "group {id}");
     }
-    if let Err(e) = at_most_two_decimals(&text) {
-        panic!("a number with more than two decimals: {e}");
+    if let Err(e) = short_numbers(&text) {
+        panic!("a number with too many decimals: {e}");
     }
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rec_path).unwrap()).unwrap();
@@ -215,6 +229,37 @@ fn svg_has_windows_lengths_and_short_numbers() {
     assert_eq!(drawn.len(), recorded.len(), "one stroke per line");
     for (d, r) in drawn.iter().zip(&recorded) {
         assert!((d - r).abs() <= 0.006, "drawn length {d}, recorded {r}");
+    }
+}
+
+/// `-o x.svgz` is `-o x.svg` gzipped, in every style.
+#[test]
+fn svgz_gunzips_to_the_svg() {
+    use std::io::Read;
+    let dir = scratch("svgz");
+    for style in ["line-drawing", "pen-and-ink", "two-tone"] {
+        let (svg, svgz) = (dir.join("p.svg"), dir.join("p.SVGZ"));
+        for out in [&svg, &svgz] {
+            run(&[
+                "portrait".as_ref(),
+                sample("grace_hopper.jpg").as_os_str(),
+                "--style".as_ref(),
+                style.as_ref(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ]);
+        }
+        let (text, z) = (
+            std::fs::read_to_string(&svg).unwrap(),
+            std::fs::read(&svgz).unwrap(),
+        );
+        let mut back = String::new();
+        flate2::read::GzDecoder::new(&z[..])
+            .read_to_string(&mut back)
+            .expect("a gzip stream");
+        assert!(back == text, "{style}: the .svgz holds another SVG");
+        eprintln!("{style}: SVG {} bytes, SVGZ {} bytes", text.len(), z.len());
+        assert!(z.len() * 2 < text.len(), "{style}: {} bytes", z.len());
     }
 }
 

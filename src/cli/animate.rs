@@ -53,7 +53,7 @@ enum MetricArg {
 /// What `animate` and `morph` share: the output and how the morph plays.
 #[derive(Args, Debug, Clone)]
 pub struct MorphFlags {
-    /// Output: OUT.svg (animated SVG), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
+    /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Style: a built-in name or a style file.
@@ -144,6 +144,7 @@ impl AnimateArgs {
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
     Svg,
+    Svgz,
     Gif,
     Frames,
     Html,
@@ -161,11 +162,12 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
         .as_deref()
     {
         Some("svg") => Ok(Kind::Svg),
+        Some("svgz") => Ok(Kind::Svgz),
         Some("gif") => Ok(Kind::Gif),
         Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg, .gif or .html, or give a folder (ending in /) for PNG frames".into(),
+            "unknown output type; name it .svg, .svgz, .gif or .html, or give a folder (ending in /) for PNG frames".into(),
         )),
     }
 }
@@ -188,7 +190,7 @@ impl MorphFlags {
                 self.fps
             )));
         }
-        if matches!(kind, Kind::Svg | Kind::Html) && self.mode == ModeArg::Pixels {
+        if matches!(kind, Kind::Svg | Kind::Svgz | Kind::Html) && self.mode == ModeArg::Pixels {
             return Err(CliError::usage(
                 "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG".into(),
             ));
@@ -374,6 +376,10 @@ fn write_animation(
         Kind::Svg => {
             let text = anim.svg().map_err(internal)?;
             staged.add(&flags.output, text.as_bytes())?;
+        }
+        Kind::Svgz => {
+            let text = anim.svg().map_err(internal)?;
+            staged.add(&flags.output, &linemorph::render::svg::gzip(&text))?;
         }
         Kind::Html => {
             // The player drives a ping-pong animation with its own clock and

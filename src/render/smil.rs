@@ -526,15 +526,15 @@ mod tests {
             &[vec![(a.clone(), b.clone(), None)]],
             timing(RepeatMode::Once),
         );
-        assert!(once.contains(r#"d="M0 1l10 0""#), "{once}");
-        assert!(once.contains(r#"to="M0 9l10 0""#) && !once.contains("values="));
+        assert!(once.contains(r#"d="m0 1 10 0""#), "{once}");
+        assert!(once.contains(r#"to="m0 9 10 0""#) && !once.contains("values="));
         assert!(!once.contains("repeatCount"));
         let pp = animated_svg(
             &[vec![(a.clone(), b.clone(), None)]],
             timing(RepeatMode::PingPong),
         );
         assert!(
-            pp.contains(r#"values="M0 1l10 0;M0 9l10 0;M0 1l10 0""#),
+            pp.contains(r#"values="m0 1 10 0;m0 9 10 0;m0 1 10 0""#),
             "{pp}"
         );
         assert!(pp.contains(r#"dur="4s""#));
@@ -544,9 +544,9 @@ mod tests {
             vec![(b.clone(), a.clone(), None)],
         ];
         let seq = animated_svg(&legs, timing(RepeatMode::Loop));
-        assert!(seq.contains(r#"keyTimes="0;0.5;1" repeatCount="indefinite" values="M0 1l10 0;M0 9l10 0;M0 9l10 0""#), "{seq}");
+        assert!(seq.contains(r#"keyTimes="0;0.5;1" repeatCount="indefinite" values="m0 1 10 0;m0 9 10 0;m0 9 10 0""#), "{seq}");
         assert!(
-            seq.contains(r#"values="M0 9l10 0;M0 9l10 0;M0 1l10 0""#),
+            seq.contains(r#"values="m0 9 10 0;m0 9 10 0;m0 1 10 0""#),
             "{seq}"
         );
         assert!(seq.contains(r#"id="leg1" visibility="hidden""#), "{seq}");
