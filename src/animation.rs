@@ -145,6 +145,9 @@ pub enum AnimationError {
     /// Writing the GIF failed.
     #[error(transparent)]
     Gif(#[from] GifError),
+    /// Writing the animated PNG failed.
+    #[error("could not write the animated PNG: {0}")]
+    Png(String),
 }
 
 /// One part of a leg: a scene pair drawn in order, with its cross-fade
@@ -751,6 +754,133 @@ impl Animation {
             std::mem::swap(&mut previous, &mut slots[m - 1].levels);
         }
         Ok(sink.finish()?)
+    }
+
+    /// The animation as an animated PNG (APNG) on `out`: a 4-bit palette
+    /// PNG of 15 levels from paper to ink and a transparent index; after the first
+    /// frame, each frame is the rectangle that changed, blended over the
+    /// last (so it plays in every browser, and as its first frame in any PNG
+    /// viewer). Loops forever unless the animation plays once. Frames are
+    /// rendered in parallel, compressed in order; the writer is flushed at
+    /// the end. `progress(frames written)` after each frame. Cost: one render and one deflate of the
+    /// changed rectangle per frame.
+    pub fn apng<W: Write>(
+        &self,
+        out: W,
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<(), AnimationError> {
+        use crate::render::gif::changed_rect;
+        let png_err = |e: png::EncodingError| AnimationError::Png(e.to_string());
+        let (w, h) = (self.width, self.height);
+        let n = self.frame_count();
+        // Fifteen levels and a transparent index fit four bits, two pixels
+        // a byte, which deflate packs tighter than the GIF's LZW packs its
+        // sixteen levels (a seventeenth, transparent, index would need
+        // eight bits and come out larger than the GIF).
+        const STEPS: u32 = 14;
+        const CLEAR: u8 = 15;
+        let mut table = Vec::with_capacity(48);
+        for j in 0..=STEPS {
+            for c in 0..3 {
+                let (a, b) = (self.paper[c] as u32, self.ink[c] as u32);
+                table.push(((a * (STEPS - j) + b * j + STEPS / 2) / STEPS) as u8);
+            }
+        }
+        table.extend_from_slice(&self.paper);
+        let mut alpha = vec![255u8; CLEAR as usize];
+        alpha.push(0);
+        let top = (LEVELS - 1) as u32;
+        let to4: Vec<u8> = (0..=top)
+            .map(|l| ((l * STEPS + top / 2) / top) as u8)
+            .collect();
+        let mut enc = png::Encoder::new(out, w, h);
+        enc.set_color(png::ColorType::Indexed);
+        enc.set_depth(png::BitDepth::Four);
+        enc.set_palette(table);
+        enc.set_trns(alpha);
+        // Palette indices have no gradient for a filter to predict; the
+        // unchanged pixels are long runs of the transparent index.
+        enc.set_filter(png::Filter::NoFilter);
+        enc.set_deflate_compression(png::DeflateCompression::Level(9));
+        let plays = if self.opts.repeat == RepeatMode::Once {
+            1
+        } else {
+            0
+        };
+        enc.set_animated(n as u32, plays).map_err(png_err)?;
+        // 1/fps seconds as a fraction of 16-bit parts; fps is at most 100.
+        enc.set_frame_delay(
+            100,
+            (self.opts.fps * 100.0).round().clamp(1.0, 10_000.0) as u16,
+        )
+        .map_err(png_err)?;
+        let mut writer = enc.write_header().map_err(png_err)?;
+        let levels = LevelMap::new(self.paper, self.ink);
+        let mut previous: Vec<u8> = Vec::new();
+        let mut packed: Vec<u8> = Vec::new();
+        let w = w as usize;
+        self.for_each_frame(
+            |_, pixmap, out: &mut Vec<u8>| {
+                levels.levels(pixmap, out);
+                for v in out.iter_mut() {
+                    *v = to4[*v as usize];
+                }
+            },
+            |i, cur: &mut Vec<u8>| -> Result<(), AnimationError> {
+                let rect = if previous.is_empty() {
+                    Some([0, 0, w, h as usize])
+                } else {
+                    changed_rect(&previous, cur, w, h as usize)
+                };
+                packed.clear();
+                // A frame carries time: an unchanged one is a transparent pixel.
+                let [x, y, rw, rh] =
+                    match rect {
+                        Some(r) => {
+                            let [x, y, rw, rh] = r;
+                            for row in y..y + rh {
+                                let span = row * w + x..row * w + x + rw;
+                                let c = &cur[span.clone()];
+                                let p = previous.get(span).unwrap_or(&[]);
+                                let px = |k: usize| match p.get(k) {
+                                    Some(&q) if q == c[k] => CLEAR,
+                                    _ => c[k],
+                                };
+                                packed.extend((0..rw).step_by(2).map(|k| {
+                                    (px(k) << 4) | if k + 1 < rw { px(k + 1) } else { 0 }
+                                }));
+                            }
+                            r
+                        }
+                        None => {
+                            packed.push(CLEAR << 4);
+                            [0, 0, 1, 1]
+                        }
+                    };
+                writer.set_frame_position(0, 0).map_err(png_err)?;
+                writer
+                    .set_frame_dimension(rw as u32, rh as u32)
+                    .map_err(png_err)?;
+                writer
+                    .set_frame_position(x as u32, y as u32)
+                    .map_err(png_err)?;
+                writer
+                    .set_blend_op(if i == 0 {
+                        png::BlendOp::Source
+                    } else {
+                        png::BlendOp::Over
+                    })
+                    .map_err(png_err)?;
+                writer
+                    .set_dispose_op(png::DisposeOp::None)
+                    .map_err(png_err)?;
+                writer.write_image_data(&packed).map_err(png_err)?;
+                std::mem::swap(&mut previous, cur);
+                progress(i + 1);
+                Ok(())
+            },
+        )?;
+        writer.finish().map_err(png_err)
     }
 
     /// The styled ends of every part of every leg, for vector outputs.

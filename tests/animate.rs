@@ -367,7 +367,9 @@ fn animated_svg_is_a_fraction_of_the_gif() {
             gif / 1e3
         );
         if ratio > most || ratio_gz > most_gz {
-            failed.push(format!("{style}: SVG/GIF = {ratio:.3}, SVGZ/GIF = {ratio_gz:.3}"));
+            failed.push(format!(
+                "{style}: SVG/GIF = {ratio:.3}, SVGZ/GIF = {ratio_gz:.3}"
+            ));
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
@@ -667,4 +669,55 @@ fn morph_two_line_images() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("blank.png: has no ink"));
+}
+
+/// The animated PNG plays the frames (as a browser composites them: each
+/// frame's rectangle over the last), loops, and weighs less than the GIF.
+#[test]
+fn apng_plays_the_frames_and_is_smaller_than_the_gif() {
+    use image::AnimationDecoder;
+    let dir = scratch("apng");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let run = |out: &std::path::Path, k: &str| {
+        ok(&[
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("-k"),
+            os(k),
+            os("-o"),
+            out.as_os_str(),
+        ]);
+    };
+    let (apng, folder) = (dir.join("m.apng"), dir.join("f/"));
+    run(&apng, "6");
+    run(&folder, "6");
+    let dec = image::codecs::png::PngDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&apng).unwrap(),
+    ))
+    .unwrap();
+    assert!(dec.is_apng().unwrap());
+    let frames: Vec<image::Frame> = dec.apng().unwrap().into_frames().collect_frames().unwrap();
+    assert_eq!(frames.len(), 7);
+    for (i, f) in frames.iter().enumerate() {
+        let want = image::open(folder.join(format!("frame_{i:03}.png")))
+            .unwrap()
+            .to_luma8();
+        let got = image::DynamicImage::ImageRgba8(f.buffer().clone()).to_luma8();
+        let far = got
+            .pixels()
+            .zip(want.pixels())
+            .filter(|(p, q)| p.0[0].abs_diff(q.0[0]) > 20)
+            .count();
+        assert!(far * 1000 <= want.len(), "frame {i}: {far} pixels differ");
+        let (n, d) = f.delay().numer_denom_ms();
+        assert!((n as f64 / d as f64 - 1000.0 / 30.0).abs() < 0.5, "30 fps");
+    }
+    // The default animation: smaller than its GIF.
+    let (apng, gif) = (dir.join("d.apng"), dir.join("d.gif"));
+    run(&apng, "60");
+    run(&gif, "60");
+    let size = |p: &std::path::Path| std::fs::metadata(p).unwrap().len();
+    eprintln!("APNG {} bytes, GIF {} bytes", size(&apng), size(&gif));
+    assert!(size(&apng) < size(&gif));
 }

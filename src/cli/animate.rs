@@ -53,7 +53,7 @@ enum MetricArg {
 /// What `animate` and `morph` share: the output and how the morph plays.
 #[derive(Args, Debug, Clone)]
 pub struct MorphFlags {
-    /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
+    /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.gif, OUT.apng or OUT.png (animated PNG), OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Style: a built-in name or a style file.
@@ -146,6 +146,7 @@ enum Kind {
     Svg,
     Svgz,
     Gif,
+    Apng,
     Frames,
     Html,
 }
@@ -164,10 +165,11 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
         Some("svg") => Ok(Kind::Svg),
         Some("svgz") => Ok(Kind::Svgz),
         Some("gif") => Ok(Kind::Gif),
+        Some("apng" | "png") => Ok(Kind::Apng),
         Some("html" | "htm") => Ok(Kind::Html),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg, .svgz, .gif or .html, or give a folder (ending in /) for PNG frames".into(),
+            "unknown output type; name it .svg, .svgz, .gif, .apng (or .png) or .html, or give a folder (ending in /) for PNG frames".into(),
         )),
     }
 }
@@ -426,6 +428,15 @@ fn write_animation(
                 })?;
             out.into_inner()
                 .map_err(|e| CliError::io(&flags.output, format!("cannot write: {}", e.error())))?;
+            staged.add_file(file);
+        }
+        Kind::Apng => {
+            progress.restart(frames as u64, "frames");
+            let mut file = AtomicFile::create(&flags.output)?;
+            anim.apng(std::io::BufWriter::new(file.file()), &mut |i| {
+                progress.set(i)
+            })
+            .map_err(|e| CliError::io(&flags.output, e.to_string()))?;
             staged.add_file(file);
         }
         Kind::Frames => {

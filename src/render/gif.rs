@@ -194,6 +194,51 @@ pub struct GifSink<W: Write> {
     previous: Vec<u8>,
 }
 
+/// The smallest rectangle `[x, y, width, height]` holding every pixel where
+/// `current` differs from `previous` (both `w × h`, row-major), or `None`
+/// when they are equal. Cost: O(pixels), comparing whole rows first.
+pub fn changed_rect(previous: &[u8], current: &[u8], w: usize, h: usize) -> Option<[usize; 4]> {
+    let row = |y: usize| current[y * w..(y + 1) * w] != previous[y * w..(y + 1) * w];
+    let y0 = (0..h).find(|&y| row(y))?;
+    let y1 = (y0..h).rev().find(|&y| row(y)).unwrap_or(y0);
+    let (mut x0, mut x1) = (w, 0);
+    for y in y0..=y1 {
+        let (c, p) = (&current[y * w..(y + 1) * w], &previous[y * w..(y + 1) * w]);
+        if let Some(a) = (0..x0.min(w)).find(|&x| c[x] != p[x]) {
+            x0 = a;
+        }
+        if let Some(b) = (x1..w).rev().find(|&x| c[x] != p[x]) {
+            x1 = b;
+        }
+    }
+    Some([x0, y0, x1 + 1 - x0, y1 + 1 - y0])
+}
+
+/// The pixels of `current` in `rect` (from [`changed_rect`]), row-major,
+/// with those equal to `previous` replaced by `transparent` and the rest
+/// clamped to `top`.
+pub fn delta_pixels(
+    previous: &[u8],
+    current: &[u8],
+    w: usize,
+    rect: [usize; 4],
+    transparent: u8,
+    top: u8,
+) -> Vec<u8> {
+    let [x0, y0, rw, rh] = rect;
+    let mut px = Vec::with_capacity(rw * rh);
+    for y in y0..y0 + rh {
+        let span = y * w + x0..y * w + x0 + rw;
+        let (c, p) = (&current[span.clone()], &previous[span]);
+        px.extend(
+            c.iter()
+                .zip(p)
+                .map(|(&c, &p)| if c == p { transparent } else { c.min(top) }),
+        );
+    }
+    px
+}
+
 /// One frame LZW-encoded by [`encode_delta`], ready for
 /// [`GifSink::push_encoded`].
 pub struct EncodedFrame(gif::Frame<'static>);
@@ -229,50 +274,21 @@ pub fn encode_delta(
             current.iter().map(|&v| v.min(top)).collect::<Vec<u8>>(),
             None,
         ),
-        Some(prev) => {
-            // The changed rows, then the changed columns within them.
-            let row = |y: usize| current[y * w..(y + 1) * w] != prev[y * w..(y + 1) * w];
-            match (0..h).find(|&y| row(y)) {
-                None => gif::Frame::from_indexed_pixels(1, 1, vec![TRANSPARENT], Some(TRANSPARENT)),
-                Some(y0) => {
-                    let y1 = (y0..h).rev().find(|&y| row(y)).unwrap_or(y0);
-                    let (mut x0, mut x1) = (w, 0);
-                    for y in y0..=y1 {
-                        let (c, p) = (&current[y * w..(y + 1) * w], &prev[y * w..(y + 1) * w]);
-                        if let Some(a) = (0..x0.min(w)).find(|&x| c[x] != p[x]) {
-                            x0 = a;
-                        }
-                        if let Some(b) = (x1..w).rev().find(|&x| c[x] != p[x]) {
-                            x1 = b;
-                        }
-                    }
-                    let (rw, rh) = (x1 + 1 - x0, y1 + 1 - y0);
-                    let mut px = Vec::with_capacity(rw * rh);
-                    for y in y0..=y1 {
-                        let (c, p) = (
-                            &current[y * w + x0..=y * w + x1],
-                            &prev[y * w + x0..=y * w + x1],
-                        );
-                        px.extend(c.iter().zip(p).map(|(&c, &p)| {
-                            if c == p {
-                                TRANSPARENT
-                            } else {
-                                c.min(top)
-                            }
-                        }));
-                    }
-                    let mut f = gif::Frame::from_indexed_pixels(
-                        rw as u16,
-                        rh as u16,
-                        px,
-                        Some(TRANSPARENT),
-                    );
-                    f.left = x0 as u16;
-                    f.top = y0 as u16;
-                    f
-                }
+        Some(prev) => match changed_rect(prev, current, w, h) {
+            None => gif::Frame::from_indexed_pixels(1, 1, vec![TRANSPARENT], Some(TRANSPARENT)),
+            Some(r) => {
+                let px = delta_pixels(prev, current, w, r, TRANSPARENT, top);
+                let mut f = gif::Frame::from_indexed_pixels(
+                    r[2] as u16,
+                    r[3] as u16,
+                    px,
+                    Some(TRANSPARENT),
+                );
+                f.left = r[0] as u16;
+                f.top = r[1] as u16;
+                f
             }
-        }
+        },
     };
     frame.dispose = gif::DisposalMethod::Keep;
     // Our own LZW for our 5-bit alphabet (see `lzw`), with a dictionary
