@@ -390,6 +390,18 @@ impl Animation {
         let keys = inks
             .par_iter()
             .map(|ink| {
+                // Pixel mode moves the ink itself: nothing to trace.
+                if matches!(opts.mode, MorphMode::Pixels(_)) {
+                    return Scene {
+                        width: ink.width() as u32,
+                        height: ink.height() as u32,
+                        regions: Vec::new(),
+                        strokes: Vec::new(),
+                        dots: Vec::new(),
+                        solids: Vec::new(),
+                        tone: None,
+                    };
+                }
                 crate::scene::art_scene(
                     ink,
                     style.base.min_area as usize,

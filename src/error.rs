@@ -63,6 +63,21 @@ pub enum Error {
     /// Encoding an output image failed.
     #[error("cannot encode the image: {0}")]
     Encode(String),
+    /// A morph could not be set up.
+    #[error(transparent)]
+    Morph(#[from] crate::morph::MorphError),
+    /// A distance or feature transform could not be computed.
+    #[error(transparent)]
+    Transform(#[from] crate::raster::dt::DtError),
+    /// A GIF could not be written.
+    #[error(transparent)]
+    Gif(#[from] crate::render::gif::GifError),
+    /// An animation could not be made or written.
+    #[error(transparent)]
+    Animation(#[from] crate::animation::AnimationError),
+    /// A style file is invalid (every problem, one per line).
+    #[error(transparent)]
+    Style(#[from] crate::style::StyleErrors),
 }
 
 /// An SVG limit that a document exceeds.
@@ -124,4 +139,25 @@ impl std::fmt::Display for Limit {
 fn fmt_mega(n: u64) -> String {
     let s = format!("{:.1}", n as f64 / 1e6);
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+#[cfg(test)]
+mod conversion_tests {
+    use super::*;
+
+    /// Every layer's error comes into `Error` with `?`, keeping its message.
+    #[test]
+    fn layer_errors_convert_with_their_messages() {
+        let cases: Vec<(Error, &str)> = vec![
+            (crate::morph::MorphError::NoInkA.into(), "no ink"),
+            (crate::render::gif::GifError::NoFrames.into(), "no frame"),
+            (
+                crate::animation::AnimationError::TooFewKeys(1).into(),
+                "at least two portraits",
+            ),
+        ];
+        for (e, words) in cases {
+            assert!(e.to_string().contains(words), "{e}");
+        }
+    }
 }

@@ -280,7 +280,21 @@ fn png_header_declaring_100000_by_100000() {
         ],
         1,
         p,
-        &["100000×100000"],
+        // The limits reach animate as they reach portrait, flags named.
+        &["100000×100000", "--max-side"],
+    );
+    refused(
+        &dir,
+        &[
+            os("morph"),
+            os("huge.png"),
+            smile.as_os_str(),
+            os("-o"),
+            os("out.svg"),
+        ],
+        1,
+        p,
+        &["100000×100000", "--max-side"],
     );
     assert!(
         t.elapsed().as_secs() < 30,

@@ -14,7 +14,7 @@ use linemorph::render::html::player_html;
 use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
 use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Portrait, Shade};
 
-use super::input::{load, LimitArgs, LoadedPhoto, PhotoArgs};
+use super::input::{load, read_input, LimitArgs, LoadedPhoto, PhotoArgs};
 use super::output::{check_distinct, check_not_input, AtomicFile, FrameFolder, Staged};
 use super::progress::Progress;
 use super::style::load_style;
@@ -36,18 +36,16 @@ enum ShadeArg {
     Grey,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum RepeatArg {
-    Once,
-    Loop,
-    Pingpong,
+/// The repeat mode as the library names it (`once`, `loop`, `pingpong`).
+fn parse_repeat(s: &str) -> Result<RepeatMode, String> {
+    RepeatMode::from_name(s)
+        .ok_or_else(|| format!("unknown repeat mode {s:?}; use once, loop or pingpong"))
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum MetricArg {
-    L2,
-    L1,
-    Linf,
+/// The metric's name as the library spells it (`l2`, `l1`, `linf` and
+/// their synonyms): one table, in [`Metric::from_name`].
+fn parse_metric(s: &str) -> Result<Metric, String> {
+    Metric::from_name(s).ok_or_else(|| format!("unknown metric {s:?}; use l2, l1 or linf"))
 }
 
 /// What `animate` and `morph` share: the output and how the morph plays.
@@ -70,18 +68,18 @@ pub struct MorphFlags {
     /// Frames per second.
     #[arg(long, default_value_t = 30.0)]
     fps: f32,
-    /// Repeat mode.
-    #[arg(long, value_enum, default_value = "loop")]
-    repeat: RepeatArg,
+    /// Repeat mode: once, loop or pingpong.
+    #[arg(long, value_name = "MODE", default_value = "loop", value_parser = parse_repeat)]
+    repeat: RepeatMode,
     /// Morph strokes as curves, or every ink pixel on its own.
     #[arg(long, value_enum, default_value = "strokes")]
     mode: ModeArg,
     /// Shading of pixel-mode frames.
     #[arg(long, value_enum, default_value = "grey")]
     shade: ShadeArg,
-    /// The metric of "nearest".
-    #[arg(long, value_enum, default_value = "l2")]
-    metric: MetricArg,
+    /// The metric of "nearest": l2, l1 or linf.
+    #[arg(long, value_name = "METRIC", default_value = "l2", value_parser = parse_metric)]
+    metric: Metric,
     /// Cross-fade: A's strokes fade out while B's fade in.
     #[arg(long)]
     crossfade: bool,
@@ -128,10 +126,10 @@ impl AnimateArgs {
                 style: "line-drawing".into(),
                 k: 60,
                 fps: 30.0,
-                repeat: RepeatArg::Loop,
+                repeat: RepeatMode::Loop,
                 mode: ModeArg::Strokes,
                 shade: ShadeArg::Grey,
-                metric: MetricArg::L2,
+                metric: Metric::L2,
                 crossfade: false,
                 correspondences: None,
             },
@@ -206,21 +204,13 @@ impl MorphFlags {
         let opts = AnimationOptions {
             steps: self.k,
             fps: self.fps,
-            repeat: match self.repeat {
-                RepeatArg::Once => RepeatMode::Once,
-                RepeatArg::Loop => RepeatMode::Loop,
-                RepeatArg::Pingpong => RepeatMode::PingPong,
-            },
+            repeat: self.repeat,
             mode: match (self.mode, self.shade) {
                 (ModeArg::Strokes, _) => MorphMode::Strokes,
                 (ModeArg::Pixels, ShadeArg::Bilevel) => MorphMode::Pixels(Shade::Bilevel),
                 (ModeArg::Pixels, ShadeArg::Grey) => MorphMode::Pixels(Shade::Grey),
             },
-            metric: match self.metric {
-                MetricArg::L2 => Metric::L2,
-                MetricArg::L1 => Metric::L1,
-                MetricArg::Linf => Metric::Linf,
-            },
+            metric: self.metric,
             crossfade: self.crossfade,
             pixel_pairs: self.correspondences.is_some(),
         };
@@ -294,18 +284,17 @@ pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
 /// Reads a line image as ink: SVG line art rendered on white (ink where at
 /// least a quarter covered), or a raster (ink darker than mid-grey).
 fn line_image(path: &Path, limits: &LimitArgs) -> Result<Bitmap, CliError> {
-    let photo = load(&PhotoArgs {
-        limits: limits.input_limits(),
-        ..PhotoArgs::plain(path.to_path_buf())
-    })?;
-    let threshold = if photo.art {
+    // A line image has no face to find: read it, nothing more.
+    let (rgb, art) = read_input(path, limits.input_limits())?;
+    let luma = linemorph::raster::luma::luma(&rgb);
+    let threshold = if art {
         linemorph::portrait::ART_THRESHOLD
     } else {
         127
     };
-    let (w, h) = photo.luma.dimensions();
+    let (w, h) = luma.dimensions();
     let ink = Bitmap::from_fn(w as usize, h as usize, |x, y| {
-        photo.luma.get_pixel(x as u32, y as u32).0[0] <= threshold
+        luma.get_pixel(x as u32, y as u32).0[0] <= threshold
     });
     if ink.count_ink() == 0 {
         return Err(CliError::io(
@@ -395,11 +384,7 @@ fn write_animation(
                     ..timing
                 },
             );
-            let repeat = match flags.repeat {
-                RepeatArg::Once => "once",
-                RepeatArg::Loop => "loop",
-                RepeatArg::Pingpong => "pingpong",
-            };
+            let repeat = anim.options().repeat;
             let name = |p: &Path| {
                 p.file_name()
                     .map(|n| n.to_string_lossy().into_owned())

@@ -22,6 +22,15 @@ pub enum RepeatMode {
 }
 
 impl RepeatMode {
+    /// Its name: `once`, `loop` or `pingpong`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RepeatMode::Once => "once",
+            RepeatMode::Loop => "loop",
+            RepeatMode::PingPong => "pingpong",
+        }
+    }
+
     /// Parses `once`, `loop` or `pingpong`.
     pub fn from_name(s: &str) -> Option<Self> {
         match s.to_ascii_lowercase().as_str() {

@@ -3,6 +3,7 @@
 //! SVG is inline and the scripts are embedded: a page opened from a
 //! `file://` URL needs no network and no other file.
 
+use super::smil::RepeatMode;
 use crate::face::WindowName;
 
 const STYLE: &str = "body{margin:0;font:14px system-ui,sans-serif;background:#ddd}\
@@ -78,9 +79,10 @@ pub fn player_html(
     title: &str,
     animated_svg: &str,
     leg_seconds: f32,
-    repeat: &str,
+    repeat: RepeatMode,
     marks: &[f32],
 ) -> String {
+    let repeat = repeat.name();
     let options: String = ["once", "loop", "pingpong"]
         .iter()
         .map(|m| {
@@ -121,7 +123,7 @@ mod tests {
             "only the SVG namespace"
         );
         assert!(!html.contains("src=") && !html.contains("href=\"http"));
-        let player = player_html("m", svg, 2.0, "loop", &[0.0, 0.5, 1.0]);
+        let player = player_html("m", svg, 2.0, RepeatMode::Loop, &[0.0, 0.5, 1.0]);
         assert!(
             player.contains("data-leg=\"2.000\"")
                 && player.contains("<option selected>loop</option>")
