@@ -4,7 +4,8 @@
 /// on. File names are added by the caller, which knows them.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// The bytes are not a decodable JPEG or PNG, or exceed the limits.
+    /// The bytes are not a decodable photo (JPEG, PNG, WebP, BMP, TIFF, GIF),
+    /// or exceed the limits.
     #[error("cannot decode the image: {0}")]
     Decode(String),
     /// The image exceeds a decoding limit; it was refused from its header,

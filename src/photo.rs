@@ -78,8 +78,9 @@ impl Default for DecodeLimits {
 /// it there is no face to find and the five windows would be a few pixels.
 pub const MIN_SIDE: u32 = 32;
 
-/// Decodes a JPEG or PNG from memory into 8-bit RGB, rotated or flipped as
-/// its EXIF orientation says. Cost: one decode plus one copy when rotated.
+/// Decodes a JPEG, PNG, WebP, BMP, TIFF or GIF (its first frame) from memory
+/// into 8-bit RGB, rotated or flipped as its EXIF orientation says.
+/// Cost: one decode plus one copy when rotated.
 ///
 /// The size the header declares is checked against `limits` before any
 /// pixel buffer is allocated ([`Error::TooLarge`]).
@@ -96,10 +97,18 @@ pub fn decode(bytes: &[u8], limits: DecodeLimits) -> Result<RgbImage, Error> {
         .with_guessed_format()
         .map_err(|e| Error::Decode(e.to_string()))?;
     let format = match reader.format() {
-        Some(f @ (ImageFormat::Png | ImageFormat::Jpeg)) => f,
+        Some(
+            f @ (ImageFormat::Png
+            | ImageFormat::Jpeg
+            | ImageFormat::WebP
+            | ImageFormat::Bmp
+            | ImageFormat::Tiff
+            | ImageFormat::Gif),
+        ) => f,
         _ => {
             return Err(Error::Decode(
-                "not a JPEG or PNG image (unrecognised file signature)".into(),
+                "not a JPEG, PNG, WebP, BMP, TIFF or GIF image (unrecognised file signature)"
+                    .into(),
             ))
         }
     };

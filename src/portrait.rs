@@ -320,7 +320,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
 
 /// How wide the face is, at most, in the cells of the tone map: its
 /// shading needs no finer grid.
-const TONE_FACE_CELLS: f32 = 160.0;
+pub const TONE_FACE_CELLS: f32 = 160.0;
 
 /// The photo's tone for hatching: its luma blurred at 1.5 % of the face
 /// width (the scale of the face's shading, not of its pores), on a grid

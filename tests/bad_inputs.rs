@@ -223,7 +223,12 @@ fn truncated_png() {
 fn text_file_named_png() {
     let dir = scratch("text");
     std::fs::write(dir.join("notes.png"), "this is not a picture\n").unwrap();
-    portrait_refused(&dir, os("notes.png"), 1, &["not a JPEG or PNG"]);
+    portrait_refused(
+        &dir,
+        os("notes.png"),
+        1,
+        &["not a JPEG, PNG, WebP, BMP, TIFF or GIF"],
+    );
 }
 
 #[test]

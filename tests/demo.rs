@@ -44,3 +44,37 @@ fn demo_writes_every_output() {
     let frames = gif_frames(&dir.join("morph.gif"));
     assert_eq!(frames, 61);
 }
+
+/// The front-door example, built and run as a user would: a portrait and an
+/// animation through the public API.
+#[test]
+fn the_front_door_example_runs() {
+    let dir = scratch("example");
+    let status = std::process::Command::new(env!("CARGO"))
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "--example",
+            "front_door",
+            "--",
+        ])
+        .arg(common::sample("woman_crying.png"))
+        .arg(common::sample("woman_smile.png"))
+        .arg(&dir)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("cargo runs");
+    assert!(status.success());
+    for f in ["portrait.svg", "portrait.png", "morph.svg", "morph.gif"] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 1000, "{f}: {len} bytes");
+    }
+    assert_eq!(gif_frames(&dir.join("morph.gif")), 21);
+    let png = image::open(dir.join("portrait.png")).unwrap().to_luma8();
+    let ink = png.pixels().filter(|p| p.0[0] < 128).count();
+    assert!(
+        ink * 50 > png.len() && ink * 4 < png.len(),
+        "a drawing, not a blank or black page"
+    );
+}

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{sample, scratch};
+use common::{linemorph, ok, sample, scratch};
 
 use serde_json::Value;
 
@@ -226,7 +226,7 @@ fn bad_inputs_get_one_line_errors() {
         (
             vec!["portrait", text.to_str().unwrap(), "-o", out_s],
             1,
-            "not a JPEG or PNG",
+            "not a JPEG, PNG, WebP, BMP, TIFF or GIF",
         ),
         (
             vec!["portrait", truncated.to_str().unwrap(), "-o", out_s],
@@ -269,4 +269,60 @@ fn bad_inputs_get_one_line_errors() {
         assert!(err.trim_end().lines().count() <= 3, "{args:?}: {err}");
         assert!(!out.exists(), "{args:?} left an output");
     }
+}
+
+/// Photos as people have them: WebP, BMP and TIFF of the same pixels give
+/// the same portrait as the PNG; a GIF's first frame is read; `-` reads
+/// standard input and `-o -` writes standard output.
+#[test]
+fn other_formats_and_standard_streams() {
+    let dir = scratch("formats");
+    let rgb = image::open(sample("grace_hopper.jpg")).unwrap().to_rgb8();
+    let svg_of = |name: &str| {
+        let p = dir.join(name);
+        let out = dir.join(format!("{name}.svg"));
+        ok(&[
+            "portrait".as_ref(),
+            p.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ]);
+        std::fs::read_to_string(out).unwrap()
+    };
+    for (name, fmt) in [
+        ("g.png", image::ImageFormat::Png),
+        ("g.bmp", image::ImageFormat::Bmp),
+        ("g.tiff", image::ImageFormat::Tiff),
+        ("g.webp", image::ImageFormat::WebP),
+        ("g.gif", image::ImageFormat::Gif),
+    ] {
+        rgb.save_with_format(dir.join(name), fmt).unwrap();
+    }
+    let png = svg_of("g.png");
+    for name in ["g.bmp", "g.tiff", "g.webp"] {
+        assert!(svg_of(name) == png, "{name} draws as the PNG does");
+    }
+    assert!(svg_of("g.gif").starts_with("<svg"));
+
+    let photo = std::fs::read(dir.join("g.png")).unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .args(["portrait", "-", "-o", "-", "--format", "svg"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write;
+        child.stdin.take().unwrap().write_all(&photo).unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    assert!(
+        String::from_utf8(out.stdout).unwrap() == png,
+        "stdin to stdout"
+    );
+    // Standard output needs a format.
+    let o = linemorph(&["portrait", "g.png", "-o", "-"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--format"));
 }

@@ -35,7 +35,7 @@ pub enum ThresholdFrom {
 /// flags), which [`load`] reads under.
 #[derive(Debug, Clone)]
 pub struct PhotoArgs {
-    /// The photograph (JPEG or PNG), or SVG line art.
+    /// The photograph (JPEG, PNG, WebP, BMP, TIFF or GIF), or SVG line art.
     pub photo: PathBuf,
     /// The face box in photo pixels, instead of automatic detection.
     pub face: Option<Rect>,
@@ -60,7 +60,7 @@ impl PhotoArgs {
 /// What `PhotoArgs` reads from the command line: its fields and the limits.
 #[derive(Args, Debug, Clone)]
 struct PhotoFlags {
-    /// The photograph (JPEG or PNG), or a line drawing (SVG) to restyle.
+    /// The photograph (JPEG, PNG, WebP, BMP, TIFF or GIF), or a line drawing (SVG) to restyle.
     photo: PathBuf,
     /// The face box in photo pixels, instead of automatic detection.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
@@ -336,13 +336,6 @@ fn is_svg_name(path: &Path) -> bool {
 /// whether it is line art.
 pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), CliError> {
     let cannot = |e: std::io::Error| CliError::io(path, format!("cannot read: {e}"));
-    let file = std::fs::File::open(path).map_err(cannot)?;
-    if file.metadata().map_err(cannot)?.is_dir() {
-        return Err(CliError::io(
-            path,
-            "cannot read: it is a folder, not a photo".into(),
-        ));
-    }
     let by_name = is_svg_name(path);
     let cap = if by_name {
         limits.svg.max_bytes
@@ -350,7 +343,21 @@ pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), 
         limits.decode.max_alloc.max(limits.svg.max_bytes)
     };
     let mut bytes = Vec::new();
-    file.take(cap.saturating_add(1))
+    // `-` is standard input, read under the same cap as a file.
+    let source: Box<dyn Read> = if super::output::is_stdio(path) {
+        Box::new(std::io::stdin().lock())
+    } else {
+        let file = std::fs::File::open(path).map_err(cannot)?;
+        if file.metadata().map_err(cannot)?.is_dir() {
+            return Err(CliError::io(
+                path,
+                "cannot read: it is a folder, not a photo".into(),
+            ));
+        }
+        Box::new(file)
+    };
+    source
+        .take(cap.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(cannot)?;
     let flag_hint = |flag: &str| {

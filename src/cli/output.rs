@@ -91,9 +91,30 @@ fn create_temp(b: &Beside) -> std::io::Result<fs::File> {
     Ok(f)
 }
 
+/// Whether a path is `-`: standard input as an input, standard output as
+/// an output.
+pub fn is_stdio(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Writes `bytes` to standard output, whole, and flushes it.
+pub fn write_stdout(bytes: &[u8]) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes).and_then(|_| out.flush()).map_err(|e| {
+        CliError::io(
+            Path::new("-"),
+            format!("cannot write to standard output: {e}"),
+        )
+    })
+}
+
 /// Writes `bytes` to `path` atomically: on any failure the previous file (if
-/// any) is untouched and no temporary file is left behind.
+/// any) is untouched and no temporary file is left behind. `-` is standard
+/// output.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    if is_stdio(path) {
+        return write_stdout(bytes);
+    }
     let b = temp_beside(path)?;
     let mut created = false;
     let result = (|| {
@@ -124,6 +145,9 @@ pub fn png_bytes(img: &image::RgbImage) -> Result<Vec<u8>, CliError> {
 /// overwrite a photo; and one whose folder is missing or not a folder, so
 /// that a command writing several outputs fails before it writes any.
 pub fn check_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+    if is_stdio(output) {
+        return Ok(());
+    }
     check_folder(output)?;
     let out = fs::canonicalize(output).ok();
     for input in inputs {
@@ -206,12 +230,23 @@ impl Drop for AtomicFile {
 #[derive(Default)]
 pub struct Staged {
     files: Vec<AtomicFile>,
+    /// What goes to standard output (`-`), written after the files.
+    stdout: Option<Vec<u8>>,
 }
 
 impl Staged {
     /// Writes `bytes` to a temporary beside `path`, to be renamed over it by
     /// [`commit`](Staged::commit).
     pub fn add(&mut self, path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+        if is_stdio(path) {
+            if self.stdout.is_some() {
+                return Err(CliError::usage(
+                    "two outputs name standard output (-); give one of them a file".into(),
+                ));
+            }
+            self.stdout = Some(bytes.to_vec());
+            return Ok(());
+        }
         // Two temporaries for one target would share a name.
         if self
             .files
@@ -247,7 +282,10 @@ impl Staged {
         for f in self.files.drain(..) {
             f.commit()?;
         }
-        Ok(())
+        match self.stdout.take() {
+            Some(bytes) => write_stdout(&bytes),
+            None => Ok(()),
+        }
     }
 }
 

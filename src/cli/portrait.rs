@@ -28,9 +28,16 @@ use super::CliError;
 pub struct PortraitArgs {
     #[command(flatten)]
     photo: PhotoArgs,
-    /// Output file: .svg (vector), .svgz (gzipped SVG), .pdf (vector, for print), .png (raster) or .html (a viewer with pan, zoom and level of detail).
-    #[arg(short, long, value_name = "OUT.svg|OUT.svgz|OUT.pdf|OUT.png|OUT.html")]
+    /// Output file: .svg (vector), .svgz (gzipped SVG), .pdf (vector, for print), .png (raster) or .html (a viewer with pan, zoom and level of detail); - for standard output (with --format).
+    #[arg(
+        short,
+        long,
+        value_name = "OUT.svg|OUT.svgz|OUT.pdf|OUT.png|OUT.html|-"
+    )]
     output: PathBuf,
+    /// The output format, whatever the name: svg, svgz, pdf, png or html (needed for -o -).
+    #[arg(long, value_name = "FORMAT")]
+    format: Option<String>,
     /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
     #[arg(
         short = 's',
@@ -97,13 +104,14 @@ enum Kind {
     Html,
 }
 
-fn output_kind(path: &Path) -> Result<Kind, CliError> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+fn output_kind(path: &Path, format: Option<&str>) -> Result<Kind, CliError> {
+    if format.is_none() && super::output::is_stdio(path) {
+        return Err(CliError::usage(
+            "-o - writes to standard output; say in which format with --format svg|svgz|pdf|png|html".into(),
+        ));
+    }
+    let ext = path.extension().and_then(|e| e.to_str());
+    match format.or(ext).map(str::to_ascii_lowercase).as_deref() {
         Some("svg") => Ok(Kind::Svg),
         Some("svgz") => Ok(Kind::Svgz),
         Some("pdf") => Ok(Kind::Pdf),
@@ -131,7 +139,7 @@ fn sheet(paper: &str, margin: f32) -> Result<Paper, CliError> {
 
 /// Runs `linemorph portrait`.
 pub fn run(a: PortraitArgs) -> Result<(), CliError> {
-    let kind = output_kind(&a.output)?;
+    let kind = output_kind(&a.output, a.format.as_deref())?;
     let paper = if a.plotter {
         if kind != Kind::Svg {
             return Err(CliError::usage_at(
