@@ -67,7 +67,15 @@ impl Bitmap {
     /// The pixel at `(x, y)`. Panics when out of bounds, like slice indexing.
     #[inline]
     pub fn get(&self, x: usize, y: usize) -> bool {
-        debug_assert!(x < self.width && y < self.height);
+        // Checked in release too: an x past the width would silently read
+        // the next row. A bad index is a bug in the caller; panicking
+        // names it, where a wrong pixel would hide it.
+        assert!(
+            x < self.width && y < self.height,
+            "pixel ({x}, {y}) outside the {}×{} bitmap",
+            self.width,
+            self.height
+        );
         self.bits[y * self.width + x]
     }
 

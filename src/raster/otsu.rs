@@ -22,7 +22,9 @@ pub fn histogram(luma: &GrayImage, rect: Option<(u32, u32, u32, u32)>) -> Histog
     );
     let mut hist = [0u64; 256];
     for y in y0.min(ih)..y1 {
-        let row = &luma.as_raw()[(y * iw) as usize..((y + 1) * iw) as usize];
+        // In usize: y × width wraps u32 past 2³² pixels.
+        let (y, w) = (y as usize, iw as usize);
+        let row = &luma.as_raw()[y * w..(y + 1) * w];
         for &v in &row[x0.min(iw) as usize..x1 as usize] {
             hist[v as usize] += 1;
         }

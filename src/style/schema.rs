@@ -704,7 +704,9 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(word "base"."mode", BaseMode, base.mode),
     spec!(color "base"."color", base.color),
     spec!(num "base"."opacity", 0.0..=1.0 "", base.opacity),
-    spec!(num "base"."outline_width", 0.0..=50.0 "px", base.outline_width),
+    // Not 0: a stroke of width 0 is a hairline to tiny-skia and nothing to
+    // an SVG renderer, so the PNG and the SVG would differ.
+    spec!(num "base"."outline_width", 0.05..=50.0 "px", base.outline_width),
     spec!(num "base"."hatch_angle", -180.0..=180.0 "degrees", base.hatch_angle),
     spec!(num "base"."hatch_spacing", 0.5..=100.0 "px", base.hatch_spacing),
     spec!(num "base"."hatch_width", 0.05..=20.0 "px", base.hatch_width),

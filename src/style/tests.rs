@@ -278,6 +278,8 @@ fn numbers_out_of_range() {
         "[base]\nhatch_spacing = 0.4\n",
         "[base]\nhatch_width = 0\n",
         "[base]\noutline_width = 51\n",
+        // A width of 0 is a hairline in tiny-skia and nothing in SVG.
+        "[base]\noutline_width = 0\n",
         "[fit]\ntolerance = 0\n",
         "[fit]\ncorner_angle = 180\n",
         "[detail]\nmin_length = 10001\n",
