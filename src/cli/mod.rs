@@ -2,6 +2,7 @@
 //! outputs and reporting errors. The library underneath knows no files.
 
 pub mod animate;
+pub mod batch;
 pub mod demo;
 pub mod edges;
 pub mod input;
@@ -99,6 +100,8 @@ enum Command {
     Animate(animate::AnimateArgs),
     /// Morph two line images directly (PNG or SVG line art of one size), by pixels or by strokes.
     Morph(animate::MorphArgs),
+    /// Render every photo of a folder or list in one style, on all cores, resumable (--shard I/N for job arrays).
+    Batch(batch::BatchArgs),
     /// List, check and preview style files.
     Style(style::StyleArgs),
     /// Render every bundled sample into a folder, in every built-in style.
@@ -115,6 +118,7 @@ impl Cli {
             Command::Animate(a) => animate::run(a, self.quiet),
             Command::Morph(a) => animate::run_morph(a, self.quiet),
             Command::Style(a) => style::run(a),
+            Command::Batch(a) => batch::run(a, self.quiet),
             Command::Demo(a) => demo::run(a, self.quiet),
         }
     }
