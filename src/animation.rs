@@ -34,6 +34,7 @@ use crate::raster::dt::Metric;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
+use crate::render::lottie::{lottie_json, tgs, LottieTiming, TgsError};
 use crate::render::paint::render_into;
 use crate::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use crate::render::styling::style_scene;
@@ -145,6 +146,9 @@ pub enum AnimationError {
     /// Writing the GIF failed.
     #[error(transparent)]
     Gif(#[from] GifError),
+    /// The animation does not fit Telegram's sticker limits.
+    #[error(transparent)]
+    Tgs(#[from] TgsError),
 }
 
 /// One part of a leg: a scene pair drawn in order, with its cross-fade
@@ -791,6 +795,33 @@ impl Animation {
     /// path data.
     pub fn svg(&self) -> Result<String, AnimationError> {
         Ok(animated_svg(&self.styled_legs()?, self.timing()))
+    }
+
+    /// The Lottie timing: the animation's frame rate, `steps` frames per
+    /// leg and its repeat mode.
+    pub fn lottie_timing(&self) -> LottieTiming {
+        LottieTiming {
+            fps: self.opts.fps,
+            frames_per_leg: self.opts.steps.min(u32::MAX as usize) as u32,
+            repeat: self.opts.repeat,
+        }
+    }
+
+    /// The animation as a Lottie (Bodymovin) document, compact JSON, its
+    /// frame `i` the raster frame `i`. Errors:
+    /// [`AnimationError::NoVector`] in pixel mode. Cost: linear in the
+    /// path data.
+    pub fn lottie(&self) -> Result<String, AnimationError> {
+        Ok(lottie_json(&self.styled_legs()?, self.lottie_timing()))
+    }
+
+    /// The animation as a Telegram sticker (`.tgs`, gzipped): 512×512,
+    /// 60 fps, at most 3 s and 64 KB. Errors:
+    /// [`AnimationError::NoVector`] in pixel mode,
+    /// [`AnimationError::Tgs`] beyond Telegram's limits. Cost: linear in
+    /// the path data, plus a gzip pass.
+    pub fn tgs(&self) -> Result<Vec<u8>, AnimationError> {
+        Ok(tgs(&self.styled_legs()?, self.lottie_timing())?)
     }
 }
 

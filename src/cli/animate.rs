@@ -53,7 +53,7 @@ enum MetricArg {
 /// What `animate` and `morph` share: the output and how the morph plays.
 #[derive(Args, Debug, Clone)]
 pub struct MorphFlags {
-    /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
+    /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.json (Lottie), OUT.tgs (Telegram sticker: 512×512, 60 fps, at most 3 s and 64 KB), OUT.gif, OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Style: a built-in name or a style file.
@@ -148,6 +148,8 @@ enum Kind {
     Gif,
     Frames,
     Html,
+    Lottie,
+    Tgs,
 }
 
 fn output_kind(path: &Path) -> Result<Kind, CliError> {
@@ -165,9 +167,11 @@ fn output_kind(path: &Path) -> Result<Kind, CliError> {
         Some("svgz") => Ok(Kind::Svgz),
         Some("gif") => Ok(Kind::Gif),
         Some("html" | "htm") => Ok(Kind::Html),
+        Some("json") => Ok(Kind::Lottie),
+        Some("tgs") => Ok(Kind::Tgs),
         _ => Err(CliError::usage_at(
             path,
-            "unknown output type; name it .svg, .svgz, .gif or .html, or give a folder (ending in /) for PNG frames".into(),
+            "unknown output type; name it .svg, .svgz, .json (Lottie), .tgs (Telegram sticker), .gif or .html, or give a folder (ending in /) for PNG frames".into(),
         )),
     }
 }
@@ -190,9 +194,13 @@ impl MorphFlags {
                 self.fps
             )));
         }
-        if matches!(kind, Kind::Svg | Kind::Svgz | Kind::Html) && self.mode == ModeArg::Pixels {
+        if matches!(
+            kind,
+            Kind::Svg | Kind::Svgz | Kind::Html | Kind::Lottie | Kind::Tgs
+        ) && self.mode == ModeArg::Pixels
+        {
             return Err(CliError::usage(
-                "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG".into(),
+                "pixel mode writes raster frames; name the output .gif or a folder, or use --mode strokes for SVG, Lottie or a sticker".into(),
             ));
         }
         let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -235,9 +243,10 @@ fn animation_error(e: AnimationError, inputs: &[PathBuf]) -> CliError {
                 None => CliError::internal(e.to_string()),
             }
         }
-        AnimationError::BadSteps(_) | AnimationError::BadFps(_) | AnimationError::NoVector => {
-            CliError::usage(e.to_string())
-        }
+        AnimationError::BadSteps(_)
+        | AnimationError::BadFps(_)
+        | AnimationError::NoVector
+        | AnimationError::Tgs(_) => CliError::usage(e.to_string()),
         _ => CliError::internal(e.to_string()),
     }
 }
@@ -380,6 +389,17 @@ fn write_animation(
         Kind::Svgz => {
             let text = anim.svg().map_err(internal)?;
             staged.add(&flags.output, &linemorph::render::svg::gzip(&text))?;
+        }
+        Kind::Lottie => {
+            let text = anim.lottie().map_err(internal)?;
+            staged.add(&flags.output, text.as_bytes())?;
+        }
+        Kind::Tgs => {
+            let bytes = anim.tgs().map_err(|e| match e {
+                AnimationError::Tgs(t) => CliError::usage_at(&flags.output, t.to_string()),
+                e => internal(e),
+            })?;
+            staged.add(&flags.output, &bytes)?;
         }
         Kind::Html => {
             // The player drives a ping-pong animation with its own clock and

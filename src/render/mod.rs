@@ -11,6 +11,7 @@ pub mod font;
 pub mod gif;
 pub mod hatch;
 pub mod html;
+pub mod lottie;
 pub mod lzw;
 pub mod overlay;
 pub mod paint;

@@ -42,7 +42,7 @@ pub struct Timing {
     pub repeat: RepeatMode,
 }
 
-fn same_structure(a: &[SubPath], b: &[SubPath]) -> bool {
+pub(crate) fn same_structure(a: &[SubPath], b: &[SubPath]) -> bool {
     a.len() == b.len()
         && a.iter().zip(b).all(|(x, y)| {
             x.closed == y.closed
@@ -332,7 +332,7 @@ fn winding_of(paths: &[SubPath]) -> Option<i8> {
 /// of the same paint and colour joined into one item of many sub-paths, so
 /// that a run of strokes is one `<path>` and one `<animate>`, not one per
 /// stroke. Order is kept, so the picture is the same.
-fn merged(a: &[Item], b: &[Item]) -> Vec<(Item, Item)> {
+pub(crate) fn merged(a: &[Item], b: &[Item]) -> Vec<(Item, Item)> {
     let mut out: Vec<(Item, Item)> = Vec::new();
     // The key of the run the last output item is, if it can grow.
     let mut run = None;
