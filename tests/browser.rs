@@ -4,8 +4,12 @@
 //! run, and portraits rasterised by librsvg (`rsvg-convert`) and Chromium
 //! against our own renderer.
 //!
-//! These tests need Debian's `chromium` and `librsvg2-bin` (`.ci/run`
-//! installs both). Without them they are reported as ignored, with the
+//! Lottie documents are played by lottie-web (its SVG renderer) in the
+//! same headless Chromium.
+//!
+//! These tests need Debian's `chromium` and `librsvg2-bin`, and lottie-web
+//! from the npm registry in `.ci/node` (`.ci/run` installs all three; the
+//! tests never fetch anything). Without them they are reported as ignored, with the
 //! reason, never as passed; with `LINEMORPH_REQUIRE_BROWSER=1` (set by
 //! `.ci/run`) a missing client fails them instead. The file has its own
 //! harness (libtest-mimic) because only a runtime check can tell whether
@@ -18,12 +22,15 @@ use std::process::Command;
 
 use common::{ok as linemorph, sample, scratch};
 use libtest_mimic::{Arguments, Failed, Trial};
+use linemorph::raster::dt::feature_transform;
+use linemorph::raster::Bitmap;
 
 /// A program a test needs.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Client {
     Chromium,
     Rsvg,
+    LottieWeb,
 }
 
 impl Client {
@@ -31,6 +38,7 @@ impl Client {
         match self {
             Client::Chromium => find_chromium().is_some(),
             Client::Rsvg => find_on_path(&["rsvg-convert"]).is_some(),
+            Client::LottieWeb => lottie_web().is_file(),
         }
     }
 
@@ -44,13 +52,17 @@ impl Client {
                 "rsvg-convert not found (install Debian's package with \
                  `apt-get install librsvg2-bin`)"
             }
+            Client::LottieWeb => {
+                "lottie-web not found (install it from the npm registry with \
+                 `npm install --prefix .ci/node lottie-web@5`, as .ci/run does)"
+            }
         }
     }
 }
 
 type Test = (&'static str, fn(), &'static [Client]);
 
-const TESTS: [Test; 4] = [
+const TESTS: [Test; 5] = [
     (
         "viewer_shows_more_lines_when_zoomed",
         viewer_shows_more_lines_when_zoomed,
@@ -71,12 +83,17 @@ const TESTS: [Test; 4] = [
         pen_and_ink_looks_the_same_in_librsvg_and_chromium,
         &[Client::Rsvg, Client::Chromium],
     ),
+    (
+        "lottie_in_lottie_web_matches_the_end_frames",
+        lottie_in_lottie_web_matches_the_end_frames,
+        &[Client::LottieWeb, Client::Chromium],
+    ),
 ];
 
 fn main() -> std::process::ExitCode {
     let args = Arguments::from_args();
     let required = std::env::var_os("LINEMORPH_REQUIRE_BROWSER").is_some_and(|v| v == "1");
-    let missing: Vec<Client> = [Client::Chromium, Client::Rsvg]
+    let missing: Vec<Client> = [Client::Chromium, Client::Rsvg, Client::LottieWeb]
         .into_iter()
         .filter(|c| !c.found())
         .collect();
@@ -125,6 +142,12 @@ fn find_chromium() -> Option<PathBuf> {
         return Some(PathBuf::from(c)).filter(|c| c.exists());
     }
     find_on_path(&["chromium", "chromium-browser"])
+}
+
+/// lottie-web's player script, where `.ci/run` installs it.
+fn lottie_web() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(".ci/node/node_modules/lottie-web/build/player/lottie.min.js")
 }
 
 fn chromium() -> PathBuf {
@@ -575,5 +598,127 @@ fn pen_and_ink_looks_the_same_in_librsvg_and_chromium() {
             );
             assert!(tone <= 3.0, "{photo} in {who}: tones differ by {tone:.2}");
         }
+    }
+}
+
+/// Ink of a screenshot or frame: pixels at least a quarter dark.
+fn ink_of(img: &image::RgbImage) -> Bitmap {
+    Bitmap::from_fn(img.width() as usize, img.height() as usize, |x, y| {
+        let p = img.get_pixel(x as u32, y as u32).0;
+        (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32) < 192.0
+    })
+}
+
+/// The fraction of `a`'s ink within `r` pixels of `b`'s ink (0 when `a`
+/// has none).
+fn near(a: &Bitmap, b: &Bitmap, r: f32) -> f64 {
+    if a.count_ink() == 0 || b.count_ink() == 0 {
+        return 0.0;
+    }
+    let ft = feature_transform(b).unwrap();
+    let (mut n, mut hit) = (0usize, 0usize);
+    for y in 0..a.height() {
+        for x in 0..a.width() {
+            if a.get(x, y) {
+                n += 1;
+                hit += usize::from(ft.dist2(x, y) as f32 <= r * r);
+            }
+        }
+    }
+    hit as f64 / n as f64
+}
+
+/// Both ways: the lesser share of one's ink within 2 px of the other's.
+fn ink_agreement(a: &Bitmap, b: &Bitmap) -> f64 {
+    near(a, b, 2.0).min(near(b, a, 2.0))
+}
+
+/// Our Lottie document played by lottie-web's SVG renderer in Chromium,
+/// stopped at its first and last frames, draws the ink our own raster
+/// frames of the same animation draw.
+fn lottie_in_lottie_web_matches_the_end_frames() {
+    let dir = scratch("lottie-web");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    let k = 6;
+    let animation = |out: &Path| {
+        linemorph(&[
+            "animate".as_ref(),
+            a.as_os_str(),
+            b.as_os_str(),
+            "-k".as_ref(),
+            k.to_string().as_ref(),
+            "--repeat".as_ref(),
+            "once".as_ref(),
+            "--quiet".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ])
+    };
+    let json = dir.join("ab.json");
+    animation(&json);
+    let frames = dir.join("frames/");
+    animation(&frames);
+    let ours = [
+        image::open(frames.join("frame_000.png")).unwrap().to_rgb8(),
+        image::open(frames.join(format!("frame_{k:03}.png")))
+            .unwrap()
+            .to_rgb8(),
+    ];
+    let (w, h) = ours[0].dimensions();
+    let data = std::fs::read_to_string(&json).unwrap();
+    let blank = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    assert!(
+        ink_agreement(&ink_of(&blank), &ink_of(&ours[0])) < 0.5,
+        "the measure fails a blank page"
+    );
+    for (name, frame, expected) in [("first", 0, &ours[0]), ("last", k, &ours[1])] {
+        let page = dir.join(format!("{name}.html"));
+        std::fs::write(
+            &page,
+            format!(
+                "<!DOCTYPE html><html><body style=\"margin:0;background:#fff\">\
+                 <div id=\"a\" style=\"width:{w}px;height:{h}px\"></div>\
+                 <script src=\"{}\"></script><script>\
+                 var anim = lottie.loadAnimation({{container: document.getElementById('a'), \
+                 renderer: 'svg', loop: false, autoplay: false, animationData: {data}}});\
+                 function show() {{ anim.goToAndStop({frame}, true); \
+                 document.body.setAttribute('data-frame', anim.currentFrame); }}\
+                 anim.addEventListener('DOMLoaded', show); show();\
+                 </script></body></html>",
+                url(&lottie_web())
+            ),
+        )
+        .unwrap();
+        let shot = dir.join(format!("{name}.png"));
+        let (_, log) = browse(
+            &dir,
+            &url(&page),
+            &[
+                format!("--window-size={w},{h}"),
+                "--virtual-time-budget=3000".into(),
+                "--allow-file-access-from-files".into(),
+                format!("--screenshot={}", shot.display()),
+            ],
+        );
+        assert!(
+            console_errors(&log).is_empty(),
+            "{:?}",
+            console_errors(&log)
+        );
+        let got = image::open(&shot).unwrap().to_rgb8();
+        assert_eq!(got.dimensions(), (w, h));
+        let (theirs, mine) = (ink_of(&got), ink_of(expected));
+        let (t_in_o, o_in_t) = (near(&theirs, &mine, 2.0), near(&mine, &theirs, 2.0));
+        eprintln!(
+            "lottie-web at its {name} frame: {t_in_o:.4} of its ink within 2 px of ours, \
+             {o_in_t:.4} of ours within 2 px of its ({} and {} ink pixels)",
+            theirs.count_ink(),
+            mine.count_ink()
+        );
+        assert!(
+            t_in_o.min(o_in_t) >= 0.97,
+            "lottie-web at its {name} frame: {t_in_o:.4} / {o_in_t:.4}; see {}",
+            shot.display()
+        );
     }
 }
