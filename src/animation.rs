@@ -808,7 +808,9 @@ impl Animation {
     }
 
     /// The animation as a Lottie (Bodymovin) document, compact JSON, its
-    /// frame `i` the raster frame `i`. Errors:
+    /// frame `i` at the moment of raster frame `i` (at a keyframe it shows
+    /// the leg's end drawing, as [`Animation::svg`] does, not the
+    /// keyframe's own portrait). Errors:
     /// [`AnimationError::NoVector`] in pixel mode. Cost: linear in the
     /// path data.
     pub fn lottie(&self) -> Result<String, AnimationError> {
