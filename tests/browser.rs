@@ -690,57 +690,62 @@ fn lottie_in_lottie_web_matches_the_end_frames() {
         );
     }
 
-    // The sticker: 512×512 with the drawing scaled to fit and centred.
-    let sticker = dir.join("ab.tgs");
-    let two_tone = |out: &Path| {
-        linemorph(&[
-            "animate".as_ref(),
-            a.as_os_str(),
-            b.as_os_str(),
-            "-s".as_ref(),
-            "two-tone".as_ref(),
-            "-k".as_ref(),
-            k.to_string().as_ref(),
-            "--quiet".as_ref(),
-            "-o".as_ref(),
-            out.as_os_str(),
-        ])
-    };
-    two_tone(&sticker);
-    let tt_frames = dir.join("two-tone/");
-    two_tone(&tt_frames);
-    let mut data = String::new();
-    std::io::Read::read_to_string(
-        &mut flate2::read::GzDecoder::new(std::fs::File::open(&sticker).unwrap()),
-        &mut data,
-    )
-    .unwrap();
-    let shot = lottie_web_frame(&dir, "sticker", &data, 0, (512, 512));
-    let got = image::open(&shot).unwrap().to_rgb8();
-    let frame0 = image::open(tt_frames.join("frame_000.png"))
-        .unwrap()
-        .to_rgb8();
-    let s = 512.0 / w.max(h) as f32;
-    let (sw, sh) = ((w as f32 * s).round() as u32, (h as f32 * s).round() as u32);
-    let small = image::imageops::resize(&frame0, sw, sh, image::imageops::FilterType::Triangle);
-    let mut expected = image::RgbImage::from_pixel(512, 512, image::Rgb([255, 255, 255]));
-    image::imageops::overlay(
-        &mut expected,
-        &small,
-        ((512 - sw) / 2) as i64,
-        ((512 - sh) / 2) as i64,
-    );
-    let (theirs, mine) = (ink_of(&got), ink_of(&expected));
-    let (t_in_o, o_in_t) = (near(&theirs, &mine, 2.0), near(&mine, &theirs, 2.0));
-    eprintln!(
-        "lottie-web, the two-tone sticker at its first frame: {t_in_o:.4} of its ink within 2 px \
-         of our frame scaled to fit, {o_in_t:.4} of ours within 2 px of its"
-    );
-    assert!(
-        t_in_o.min(o_in_t) >= 0.97,
-        "the sticker: {t_in_o:.4} / {o_in_t:.4}; see {}",
-        shot.display()
-    );
+    // Stickers: 512×512 with the drawing scaled to fit and centred; the
+    // two-tone one has its points to a tenth of a pixel, the line drawing
+    // (too large for 64 KB so) to whole pixels.
+    for style in ["two-tone", "line-drawing"] {
+        let sticker = dir.join(format!("{style}.tgs"));
+        let styled = |out: &Path| {
+            linemorph(&[
+                "animate".as_ref(),
+                a.as_os_str(),
+                b.as_os_str(),
+                "-s".as_ref(),
+                style.as_ref(),
+                "-k".as_ref(),
+                k.to_string().as_ref(),
+                "--quiet".as_ref(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ])
+        };
+        styled(&sticker);
+        let style_frames = dir.join(format!("{style}/"));
+        styled(&style_frames);
+        let mut data = String::new();
+        std::io::Read::read_to_string(
+            &mut flate2::read::GzDecoder::new(std::fs::File::open(&sticker).unwrap()),
+            &mut data,
+        )
+        .unwrap();
+        let shot = lottie_web_frame(&dir, style, &data, 0, (512, 512));
+        let got = image::open(&shot).unwrap().to_rgb8();
+        let frame0 = image::open(style_frames.join("frame_000.png"))
+            .unwrap()
+            .to_rgb8();
+        let s = 512.0 / w.max(h) as f32;
+        let (sw, sh) = ((w as f32 * s).round() as u32, (h as f32 * s).round() as u32);
+        let small = image::imageops::resize(&frame0, sw, sh, image::imageops::FilterType::Triangle);
+        let mut expected = image::RgbImage::from_pixel(512, 512, image::Rgb([255, 255, 255]));
+        image::imageops::overlay(
+            &mut expected,
+            &small,
+            ((512 - sw) / 2) as i64,
+            ((512 - sh) / 2) as i64,
+        );
+        let (theirs, mine) = (ink_of(&got), ink_of(&expected));
+        let (t_in_o, o_in_t) = (near(&theirs, &mine, 2.0), near(&mine, &theirs, 2.0));
+        eprintln!(
+            "lottie-web, the {style} sticker ({} bytes) at its first frame: {t_in_o:.4} of its \
+             ink within 2 px of our frame scaled to fit, {o_in_t:.4} of ours within 2 px of its",
+            std::fs::metadata(&sticker).unwrap().len()
+        );
+        assert!(
+            t_in_o.min(o_in_t) >= 0.97,
+            "the {style} sticker: {t_in_o:.4} / {o_in_t:.4}; see {}",
+            shot.display()
+        );
+    }
 }
 
 /// lottie-web's SVG renderer in Chromium showing frame `frame` of the

@@ -192,13 +192,35 @@ fn stickers_read_back_and_are_refused_beyond_telegrams_limits() {
     );
     assert!(!long.exists());
 
-    // Too large: the line drawing has more paths than 64 KB hold.
-    let big = dir.join("lines.tgs");
-    let out = linemorph(&["animate", a, b, "--quiet", "-o", big.to_str().unwrap()]);
+    // The line drawing fits once its points are rounded to whole pixels.
+    let lines = dir.join("lines.tgs");
+    run(&["animate", a, b, "--quiet", "-o", lines.to_str().unwrap()]);
+    assert!(std::fs::metadata(&lines).unwrap().len() <= 64 * 1024);
+    let text = gunzip(&lines);
+    check(&text, 60.0, (512, 512), 121.0);
+    assert!(
+        !String::from_utf8_lossy(&text).contains(".5,"),
+        "whole pixels"
+    );
+
+    // Too large: pen-and-ink's hatching has more paths than 64 KB hold.
+    let big = dir.join("ink.tgs");
+    let out = linemorph(&[
+        "animate",
+        a,
+        b,
+        "-s",
+        "pen-and-ink",
+        "--quiet",
+        "-o",
+        big.to_str().unwrap(),
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("KB gzipped, over Telegram's 64 KB") && err.contains("-s two-tone"),
+        err.contains(
+            "KB gzipped even with its points rounded to whole pixels, over Telegram's 64 KB"
+        ) && err.contains("-s two-tone"),
         "{err}"
     );
     assert!(!big.exists());

@@ -89,14 +89,15 @@ pub enum TgsError {
         /// Whether it plays the legs back (ping-pong doubles the length).
         pingpong: bool,
     },
-    /// Larger than Telegram's 64 KB once gzipped.
+    /// Larger than Telegram's 64 KB once gzipped, even with whole-pixel
+    /// coordinates.
     #[error(
-        "the sticker is {} KB gzipped, over Telegram's 64 KB; try -s two-tone (fewer paths) \
-         or fewer keyframes",
+        "the sticker is {} KB gzipped even with its points rounded to whole pixels, over \
+         Telegram's 64 KB; try -s two-tone (fewer paths) or fewer keyframes",
         (*.bytes as f64 / 1024.0 * 10.0).round() / 10.0
     )]
     TooLarge {
-        /// The gzipped size, bytes.
+        /// The gzipped size at whole pixels, bytes.
         bytes: usize,
     },
 }
@@ -307,12 +308,14 @@ struct Document {
     tgs: Option<u8>,
 }
 
-/// Where the drawing goes on the canvas: `p ↦ p · scale + (dx, dy)`.
+/// Where the drawing goes on the canvas: `p ↦ p · scale + (dx, dy)`,
+/// rounded to `1 / steps` of a canvas pixel.
 #[derive(Clone, Copy, Debug)]
 struct Fit {
     scale: f64,
     dx: f64,
     dy: f64,
+    steps: f64,
 }
 
 impl Fit {
@@ -320,12 +323,13 @@ impl Fit {
         scale: 1.0,
         dx: 0.0,
         dy: 0.0,
+        steps: 10.0,
     };
 
-    /// The point in tenths of a canvas pixel.
+    /// The point in steps of the canvas.
     fn q(&self, p: [f32; 2]) -> [i64; 2] {
         let t = |v: f32, d: f64| {
-            let r = ((v as f64 * self.scale + d) * 10.0).round();
+            let r = ((v as f64 * self.scale + d) * self.steps).round();
             if r.is_finite() {
                 r.clamp(-1e12, 1e12) as i64
             } else {
@@ -334,10 +338,11 @@ impl Fit {
         };
         [t(p[0], self.dx), t(p[1], self.dy)]
     }
-}
 
-fn tenths(p: [i64; 2]) -> P2 {
-    [Num(p[0] as f64 / 10.0), Num(p[1] as f64 / 10.0)]
+    /// A point in steps, in canvas pixels.
+    fn px(&self, p: [i64; 2]) -> P2 {
+        [Num(p[0] as f64 / self.steps), Num(p[1] as f64 / self.steps)]
+    }
 }
 
 /// Whether a closed sub-path's last segment ends on its start, so the
@@ -389,9 +394,9 @@ fn bezier(sp: &SubPath, fold: bool, fit: Fit) -> Bezier {
     }
     Bezier {
         c: sp.closed,
-        v: v.into_iter().map(tenths).collect(),
-        i: ins.into_iter().map(tenths).collect(),
-        o: outs.into_iter().map(tenths).collect(),
+        v: v.into_iter().map(|p| fit.px(p)).collect(),
+        i: ins.into_iter().map(|p| fit.px(p)).collect(),
+        o: outs.into_iter().map(|p| fit.px(p)).collect(),
     }
 }
 
@@ -581,16 +586,19 @@ fn paper_layer(d: &Drawing, fit: Fit, op: f64) -> ShapeLayer {
     }
 }
 
-fn document(legs: &[Vec<MorphPart>], timing: LottieTiming, canvas: Option<u32>) -> Document {
+/// The document; `canvas` a square side to fit the drawing into, with
+/// coordinates rounded to `1 / steps` pixel.
+fn document(legs: &[Vec<MorphPart>], timing: LottieTiming, canvas: Option<(u32, f64)>) -> Document {
     let first = legs.iter().flatten().next().map(|p| &p.0);
     let (dw, dh) = first.map_or((0, 0), |d| (d.width, d.height));
     let (w, h, fit) = match canvas {
-        Some(side) => {
+        Some((side, steps)) => {
             let scale = side as f64 / dw.max(dh).max(1) as f64;
             let fit = Fit {
                 scale,
                 dx: (side as f64 - dw as f64 * scale) / 2.0,
                 dy: (side as f64 - dh as f64 * scale) / 2.0,
+                steps,
             };
             (side, side, fit)
         }
@@ -658,8 +666,13 @@ pub fn lottie_json(legs: &[Vec<MorphPart>], timing: LottieTiming) -> String {
 /// 512×512 canvas (the drawing scaled to fit and centred, the paper
 /// behind the drawing only), at 60 fps, gzipped. `timing` is the
 /// animation's own (its frame rate and frames per leg); the legs are
-/// resampled to 60 fps with their length kept. Errors: no legs, longer
-/// than 3 s, over 64 KB gzipped. Cost: one document and one gzip pass.
+/// resampled to 60 fps with their length kept. Coordinates are rounded
+/// to a tenth of a canvas pixel, or, when that is over 64 KB gzipped, to
+/// whole canvas pixels (every point within half a pixel of the 512×512
+/// canvas; control points too, so an outline a pixel or two wide thickens
+/// and thins by up to a pixel: a line drawing of the bundled pair then
+/// fits). Errors: no legs, longer than 3 s, over 64 KB gzipped even at
+/// whole pixels. Cost: one or two documents and gzip passes.
 pub fn tgs(legs: &[Vec<MorphPart>], timing: LottieTiming) -> Result<Vec<u8>, TgsError> {
     if legs.is_empty() {
         return Err(TgsError::Empty);
@@ -686,14 +699,17 @@ pub fn tgs(legs: &[Vec<MorphPart>], timing: LottieTiming) -> Result<Vec<u8>, Tgs
             pingpong: timing.repeat == RepeatMode::PingPong,
         });
     }
-    let mut doc = document(legs, at60, Some(TGS_SIZE));
-    doc.tgs = Some(1);
-    let text = serde_json::to_string(&doc).unwrap_or_default();
-    let bytes = super::svg::gzip(&text);
-    if bytes.len() > TGS_MAX_BYTES {
-        return Err(TgsError::TooLarge { bytes: bytes.len() });
+    let mut bytes = Vec::new();
+    for steps in [10.0, 1.0] {
+        let mut doc = document(legs, at60, Some((TGS_SIZE, steps)));
+        doc.tgs = Some(1);
+        let text = serde_json::to_string(&doc).unwrap_or_default();
+        bytes = super::svg::gzip(&text);
+        if bytes.len() <= TGS_MAX_BYTES {
+            return Ok(bytes);
+        }
     }
-    Ok(bytes)
+    Err(TgsError::TooLarge { bytes: bytes.len() })
 }
 
 #[cfg(test)]
