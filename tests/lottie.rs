@@ -226,16 +226,30 @@ fn stickers_read_back_and_are_refused_beyond_telegrams_limits() {
     assert!(!big.exists());
 
     // Pixel mode has no paths to write.
-    let out = linemorph(&[
-        "animate",
-        a,
-        b,
-        "--mode",
-        "pixels",
-        "--quiet",
-        "-o",
-        dir.join("p.json").to_str().unwrap(),
-    ]);
+    for name in ["p.json", "p.tgs"] {
+        let out = linemorph(&[
+            "animate",
+            a,
+            b,
+            "--mode",
+            "pixels",
+            "--quiet",
+            "-o",
+            dir.join(name).to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("pixel mode") && err.contains("Lottie"),
+            "{err}"
+        );
+    }
+    // An unknown extension names the Lottie outputs among the others.
+    let out = linemorph(&["animate", a, b, "-o", dir.join("x.bmp").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("pixel mode"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(".json (Lottie)") && err.contains(".tgs (Telegram sticker)"),
+        "{err}"
+    );
 }
