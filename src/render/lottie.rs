@@ -127,11 +127,31 @@ impl Serialize for Num {
 
 type P2 = [Num; 2];
 
-/// A keyframe's easing handle (scalar form).
+/// A keyframe's easing handle: a number for shapes, one per dimension
+/// for other properties, as Bodymovin writes them.
 #[derive(Serialize)]
 struct Ease {
-    x: u8,
-    y: u8,
+    x: EaseV,
+    y: EaseV,
+}
+
+#[derive(Serialize, Clone, Copy)]
+#[serde(untagged)]
+enum EaseV {
+    Shape(u8),
+    Dims([u8; 1]),
+}
+
+/// The easing handles of a linear keyframe, `(out, in)`.
+fn linear(shape: bool) -> (Ease, Ease) {
+    let v = |n| {
+        if shape {
+            EaseV::Shape(n)
+        } else {
+            EaseV::Dims([n])
+        }
+    };
+    (Ease { x: v(0), y: v(0) }, Ease { x: v(1), y: v(1) })
 }
 
 #[derive(Serialize)]
@@ -177,8 +197,9 @@ struct Clock {
 }
 
 /// Two linear keyframes, the start value at `c.start` and the end value at
-/// `c.end`, in time order.
-fn tween<S, A>(c: Clock, at_start: A, at_end: A) -> Prop<S, A> {
+/// `c.end`, in time order; `shape` for a path's keyframes.
+fn tween<S, A>(c: Clock, at_start: A, at_end: A, shape: bool) -> Prop<S, A> {
+    let (out, into) = linear(shape);
     let (mut first, mut second) = ((c.start, at_start), (c.end, at_end));
     if c.end < c.start {
         std::mem::swap(&mut first, &mut second);
@@ -189,8 +210,8 @@ fn tween<S, A>(c: Clock, at_start: A, at_end: A) -> Prop<S, A> {
             Key {
                 t: Num::at(first.0, 3),
                 s: first.1,
-                o: Some(Ease { x: 0, y: 0 }),
-                i: Some(Ease { x: 1, y: 1 }),
+                o: Some(out),
+                i: Some(into),
             },
             Key {
                 t: Num::at(second.0, 3),
@@ -208,7 +229,7 @@ fn scalar(c: Clock, a: f64, b: f64, decimals: i32) -> Scalar {
     if a == b {
         fixed(a)
     } else {
-        tween(c, [a], [b])
+        tween(c, [a], [b], false)
     }
 }
 
@@ -479,7 +500,7 @@ fn item_groups(a: &Item, b: &Item, c: Clock, fit: Fit, out: &mut Vec<Shape>) {
                     ks: if ba == bb {
                         fixed(ba)
                     } else {
-                        tween(c, [ba], [bb])
+                        tween(c, [ba], [bb], true)
                     },
                 }
             })
@@ -491,10 +512,20 @@ fn item_groups(a: &Item, b: &Item, c: Clock, fit: Fit, out: &mut Vec<Shape>) {
     }
     // Different structure: a fades out while b fades in over it.
     if !a.paths.is_empty() {
-        out.push(still_group(a, tween(c, [Num(100.0)], [Num(0.0)]), c, fit));
+        out.push(still_group(
+            a,
+            tween(c, [Num(100.0)], [Num(0.0)], false),
+            c,
+            fit,
+        ));
     }
     if !b.paths.is_empty() {
-        out.push(still_group(b, tween(c, [Num(0.0)], [Num(100.0)]), c, fit));
+        out.push(still_group(
+            b,
+            tween(c, [Num(0.0)], [Num(100.0)], false),
+            c,
+            fit,
+        ));
     }
 }
 
