@@ -769,7 +769,7 @@ fn lottie_web_agreement(
         assert_eq!(got.dimensions(), expected.dimensions());
         let theirs = ink_of(&got);
         let (t_in_o, o_in_t) = (near(&theirs, &mine, 2.0), near(&mine, &theirs, 2.0));
-        if t_in_o.min(o_in_t) > best.0.min(best.1) {
+        if t_in_o.min(o_in_t) > best.0.min(best.1) || best.2.as_os_str().is_empty() {
             best = (t_in_o, o_in_t, shot);
         }
         if best.0.min(best.1) >= 0.97 {
