@@ -2,9 +2,8 @@
 //!
 //! The same legs the animated SVG is written from ([`MorphPart`]s), with
 //! the same pairing: layers and items by index, runs of opaque strokes
-//! joined ([`merged`]), and each item's sub-paths morphed from the leg's
-//! start to its end when their structure matches ([`same_structure`]),
-//! cross-faded otherwise. Lottie players interpolate a path shape only
+//! joined, and each item's sub-paths morphed from the leg's start to its
+//! end when their structure matches, cross-faded otherwise. Lottie players interpolate a path shape only
 //! between keyframes of one vertex count, so every path is written with the
 //! same vertices at both ends; our cubic segments become Lottie's form
 //! (vertices `v`, and in `i` and out `o` tangents relative to their
