@@ -81,10 +81,7 @@ fn expression(name: &str) -> linemorph::Portrait {
 /// moving (the paper's mode); compare with `shared/peers/ref_morph.py`.
 fn frames(c: &mut Criterion) {
     use linemorph::{Animation, AnimationOptions, MorphMode, Shade};
-    let keys = [
-        expression("woman_crying.png"),
-        expression("woman_smile.png"),
-    ];
+    let keys = [expression("woman_crying.png"), expression("woman_smile.png")];
     let style = linemorph::style::Style::default();
     let mut group = c.benchmark_group("animation-1024");
     group.sample_size(10);

@@ -367,9 +367,7 @@ fn animated_svg_is_a_fraction_of_the_gif() {
             gif / 1e3
         );
         if ratio > most || ratio_gz > most_gz {
-            failed.push(format!(
-                "{style}: SVG/GIF = {ratio:.3}, SVGZ/GIF = {ratio_gz:.3}"
-            ));
+            failed.push(format!("{style}: SVG/GIF = {ratio:.3}, SVGZ/GIF = {ratio_gz:.3}"));
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
