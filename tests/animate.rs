@@ -721,3 +721,44 @@ fn apng_plays_the_frames_and_is_smaller_than_the_gif() {
     eprintln!("APNG {} bytes, GIF {} bytes", size(&apng), size(&gif));
     assert!(size(&apng) < size(&gif));
 }
+
+/// `-o -` with `--format` writes the animation to standard output, the
+/// same bytes as to a file; without `--format` it is refused.
+#[test]
+fn animations_go_to_standard_output() {
+    let dir = scratch("stdout");
+    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    for fmt in ["svg", "gif"] {
+        let file = dir.join(format!("m.{fmt}"));
+        ok(&[
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("-k"),
+            os("4"),
+            os("-o"),
+            file.as_os_str(),
+        ]);
+        let o = ok(&[
+            os("animate"),
+            a.as_os_str(),
+            b.as_os_str(),
+            os("-k"),
+            os("4"),
+            os("-o"),
+            os("-"),
+            os("--format"),
+            os(fmt),
+        ]);
+        assert!(o.stdout == std::fs::read(&file).unwrap(), "{fmt} on stdout");
+    }
+    let o = linemorph(&[
+        os("animate"),
+        a.as_os_str(),
+        b.as_os_str(),
+        os("-o"),
+        os("-"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--format"));
+}

@@ -15,7 +15,7 @@ use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
 use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Portrait, Shade};
 
 use super::input::{load, read_input, LimitArgs, LoadedPhoto, PhotoArgs};
-use super::output::{check_distinct, check_not_input, AtomicFile, FrameFolder, Staged};
+use super::output::{check_distinct, check_not_input, is_stdio, AtomicFile, FrameFolder, Staged};
 use super::progress::Progress;
 use super::style::load_style;
 use super::CliError;
@@ -54,6 +54,9 @@ pub struct MorphFlags {
     /// Output: OUT.svg (animated SVG), OUT.svgz (gzipped), OUT.json (Lottie), OUT.tgs (Telegram sticker: 512×512, 60 fps, at most 3 s and 64 KB), OUT.gif, OUT.apng or OUT.png (animated PNG), OUT.html (a player), or a folder (name ending in / or existing) for PNG frames.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
+    /// The output format, whatever the name: svg, svgz, json, tgs, gif, apng or html (needed for -o -, standard output).
+    #[arg(long, value_name = "FORMAT")]
+    format: Option<String>,
     /// Style: a built-in name or a style file.
     #[arg(
         short = 's',
@@ -123,6 +126,7 @@ impl AnimateArgs {
             inputs: vec![a, b],
             flags: MorphFlags {
                 output,
+                format: None,
                 style: "line-drawing".into(),
                 k: 60,
                 fps: 30.0,
@@ -151,14 +155,20 @@ enum Kind {
     Tgs,
 }
 
-fn output_kind(path: &Path) -> Result<Kind, CliError> {
+fn output_kind(path: &Path, format: Option<&str>) -> Result<Kind, CliError> {
+    let stdout = is_stdio(path);
+    if stdout && format.is_none() {
+        return Err(CliError::usage(
+            "-o - writes to standard output; say in which format with --format svg|svgz|json|tgs|gif|apng|html".into(),
+        ));
+    }
     let s = path.to_string_lossy();
-    if s.ends_with('/') || path.is_dir() {
+    if format.is_none() && (s.ends_with('/') || path.is_dir()) {
         return Ok(Kind::Frames);
     }
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
+    let ext = path.extension().and_then(|e| e.to_str());
+    match format
+        .or(ext)
         .map(str::to_ascii_lowercase)
         .as_deref()
     {
@@ -180,7 +190,7 @@ impl MorphFlags {
     /// The animation options these flags describe, checked for range
     /// before any input is read.
     fn options(&self, inputs: &[PathBuf]) -> Result<(Kind, AnimationOptions), CliError> {
-        let kind = output_kind(&self.output)?;
+        let kind = output_kind(&self.output, self.format.as_deref())?;
         if self.k == 0 || self.k > linemorph::animation::MAX_STEPS {
             return Err(CliError::usage(format!(
                 "-k must be within 1..={}, got {}",
@@ -419,6 +429,20 @@ fn write_animation(
             let marks: Vec<f32> = (0..=legs.len()).map(|i| i as f32 / n).collect();
             let text = player_html(&title, &svg, timing.seconds * n, repeat, &marks);
             staged.add(&flags.output, text.as_bytes())?;
+        }
+        Kind::Gif if is_stdio(&flags.output) => {
+            progress.restart(frames as u64, "frames");
+            let bytes = anim
+                .gif(Vec::new(), &mut |i| progress.set(i))
+                .map_err(|e| CliError::usage_at(&flags.output, e.to_string()))?;
+            staged.add(&flags.output, &bytes)?;
+        }
+        Kind::Apng if is_stdio(&flags.output) => {
+            progress.restart(frames as u64, "frames");
+            let mut bytes = Vec::new();
+            anim.apng(&mut bytes, &mut |i| progress.set(i))
+                .map_err(|e| CliError::io(&flags.output, e.to_string()))?;
+            staged.add(&flags.output, &bytes)?;
         }
         Kind::Gif => {
             progress.restart(frames as u64, "frames");
