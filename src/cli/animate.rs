@@ -17,7 +17,7 @@ use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Portrait
 use super::input::{load, read_input, LimitArgs, LoadedPhoto, PhotoArgs};
 use super::output::{check_distinct, check_not_input, is_stdio, AtomicFile, FrameFolder, Staged};
 use super::progress::Progress;
-use super::style::load_style;
+use super::style::StyleArg;
 use super::CliError;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -57,14 +57,8 @@ pub struct MorphFlags {
     /// The output format, whatever the name: svg, svgz, json, tgs, gif, apng or html (needed for -o -, standard output).
     #[arg(long, value_name = "FORMAT")]
     format: Option<String>,
-    /// Style: a built-in name or a style file.
-    #[arg(
-        short = 's',
-        long,
-        value_name = "NAME|FILE",
-        default_value = "line-drawing"
-    )]
-    style: String,
+    #[command(flatten)]
+    style: StyleArg,
     /// Number of steps from one keyframe to the next (k + 1 frames for two).
     #[arg(short = 'k', long = "steps", value_name = "K", default_value_t = 60)]
     k: usize,
@@ -127,7 +121,7 @@ impl AnimateArgs {
             flags: MorphFlags {
                 output,
                 format: None,
-                style: "line-drawing".into(),
+                style: StyleArg::default(),
                 k: 60,
                 fps: 30.0,
                 repeat: RepeatMode::Loop,
@@ -264,7 +258,7 @@ fn portrait_of(p: LoadedPhoto) -> Portrait {
 /// Runs `linemorph animate`.
 pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
     let (kind, opts) = a.flags.options(&a.inputs)?;
-    let style = load_style(&a.flags.style)?;
+    let style = a.flags.style.load()?;
     let progress = Progress::new(!quiet, a.inputs.len() as u64, "reading");
     let limits = a.limits.input_limits();
     let mut portraits = Vec::with_capacity(a.inputs.len());
@@ -328,7 +322,7 @@ fn line_image(path: &Path, limits: &LimitArgs) -> Result<Bitmap, CliError> {
 pub fn run_morph(a: MorphArgs, quiet: bool) -> Result<(), CliError> {
     let inputs = [a.a.clone(), a.b.clone()];
     let (kind, opts) = a.flags.options(&inputs)?;
-    let style = load_style(&a.flags.style)?;
+    let style = a.flags.style.load()?;
     let progress = Progress::new(!quiet, 2, "reading");
     let ia = line_image(&a.a, &a.limits)?;
     progress.set(1);

@@ -17,7 +17,7 @@ use linemorph::Portrait;
 use super::input::{load, PhotoArgs};
 use super::output::{png_bytes, write_atomic};
 use super::progress::Progress;
-use super::style::load_style;
+use super::style::StyleArg;
 use super::CliError;
 
 /// Arguments of `linemorph batch`.
@@ -28,14 +28,8 @@ pub struct BatchArgs {
     /// The folder the portraits go to (created if missing): NAME.FORMAT for each photo NAME.*.
     #[arg(short, long, value_name = "OUT_DIR")]
     output: PathBuf,
-    /// Style: a built-in name or a style file.
-    #[arg(
-        short = 's',
-        long,
-        value_name = "NAME|FILE",
-        default_value = "line-drawing"
-    )]
-    style: String,
+    #[command(flatten)]
+    style: StyleArg,
     /// The formats to write, comma-separated: svg, svgz, png, pdf.
     #[arg(long, value_name = "LIST", default_value = "svg")]
     format: String,
@@ -158,7 +152,7 @@ pub fn run(a: BatchArgs, quiet: bool) -> Result<(), CliError> {
             "--format: unknown format {bad:?}; use svg, svgz, png or pdf, comma-separated"
         )));
     }
-    let style = load_style(&a.style)?;
+    let style = a.style.load()?;
     let mut list = photos(&a.input)?;
     if let Some((i, n)) = a.shard {
         list = list.into_iter().skip(i).step_by(n).collect();

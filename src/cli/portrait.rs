@@ -20,7 +20,7 @@ use linemorph::style::Style;
 
 use super::input::{load, parse_frect, AnalysisArgs, LodArgs, PhotoArgs};
 use super::output::{check_distinct, check_not_input, png_bytes, write_atomic, Staged};
-use super::style::load_style;
+use super::style::StyleArg;
 use super::CliError;
 
 /// Arguments of `linemorph portrait`.
@@ -38,14 +38,8 @@ pub struct PortraitArgs {
     /// The output format, whatever the name: svg, svgz, pdf, png or html (needed for -o -).
     #[arg(long, value_name = "FORMAT")]
     format: Option<String>,
-    /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
-    #[arg(
-        short = 's',
-        long,
-        value_name = "NAME|FILE",
-        default_value = "line-drawing"
-    )]
-    style: String,
+    #[command(flatten)]
+    style: StyleArg,
     /// Also write the feature-line record as JSON.
     #[arg(long, value_name = "FLREC.json")]
     flrec: Option<PathBuf>,
@@ -206,7 +200,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         check_not_input(f, &inputs)?;
         check_distinct(&[&a.output, f])?;
     }
-    let style = load_style(&a.style)?;
+    let style = a.style.load()?;
     let opts = a.analysis.options()?.for_style(&style);
     let photo = load(&a.photo)?;
     let (w, h) = photo.rgb.dimensions();

@@ -42,6 +42,34 @@ fn parse_style_file(path: &Path) -> Result<Result<Style, StyleErrors>, CliError>
     Ok(parse_style(&text, &mut resolve))
 }
 
+/// `-s`/`--style`, as every command that draws takes it.
+#[derive(clap::Args, Debug, Clone)]
+pub struct StyleArg {
+    /// Style: a built-in name (line-drawing, pen-and-ink, two-tone) or a style file.
+    #[arg(
+        short = 's',
+        long = "style",
+        value_name = "NAME|FILE",
+        default_value = "line-drawing"
+    )]
+    pub name: String,
+}
+
+impl Default for StyleArg {
+    fn default() -> Self {
+        StyleArg {
+            name: "line-drawing".into(),
+        }
+    }
+}
+
+impl StyleArg {
+    /// The style it names, read and checked.
+    pub fn load(&self) -> Result<Style, CliError> {
+        load_style(&self.name)
+    }
+}
+
 /// The style named by `--style`: a built-in name, or a style file.
 pub fn load_style(arg: &str) -> Result<Style, CliError> {
     if let Some(s) = builtin(arg) {

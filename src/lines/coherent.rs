@@ -27,7 +27,7 @@ use super::track::{chain_length, track};
 use crate::face::Rect;
 use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
-    fdog_lines, flow_dog, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
+    fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
 };
 use crate::raster::resize::shrink;
 use crate::raster::thin::thin;
@@ -277,23 +277,6 @@ fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usiz
         let (dx, dy) = ((x as f32 + 0.5 - cx) / rx, (y as f32 + 0.5 - cy) / ry);
         x < w && y < h && dx * dx + dy * dy <= 1.0
     }
-}
-
-/// The pixels of `weak` 8-connected to a seed through `weak` pixels, and
-/// the seeds themselves.
-fn grow(seeds: &Bitmap, weak: &Bitmap) -> Bitmap {
-    let mut keep = seeds.clone();
-    let mut stack: Vec<(usize, usize)> = seeds.ink_pixels().collect();
-    while let Some((x, y)) = stack.pop() {
-        for (dx, dy) in Bitmap::NEIGHBOURS8 {
-            let (nx, ny) = (x as isize + dx, y as isize + dy);
-            if weak.get_or_paper(nx, ny) && !keep.get(nx as usize, ny as usize) {
-                keep.set(nx as usize, ny as usize, true);
-                stack.push((nx as usize, ny as usize));
-            }
-        }
-    }
-    keep
 }
 
 /// Sets the `extra` pixels (with their strengths) that lie on the face and

@@ -544,13 +544,14 @@ pub fn fdog_lines(he: &GrayF, tau: f32) -> Bitmap {
 /// cut, while weak response on its own (texture, noise) is not drawn.
 /// Cost: one pass plus a flood fill.
 pub fn hysteresis(he: &GrayF, tau: f32, tau_low: f32) -> Bitmap {
-    let (w, h) = (he.width(), he.height());
-    let weak = fdog_lines(he, tau_low);
-    let mut keep = Bitmap::new(w, h);
-    let mut stack: Vec<(usize, usize)> = fdog_lines(he, tau).ink_pixels().collect();
-    for &(x, y) in &stack {
-        keep.set(x, y, true);
-    }
+    grow(&fdog_lines(he, tau), &fdog_lines(he, tau_low))
+}
+
+/// The pixels of `weak` 8-connected to a seed through `weak` pixels, and
+/// the seeds themselves (a flood fill from every seed). Cost: O(pixels).
+pub fn grow(seeds: &Bitmap, weak: &Bitmap) -> Bitmap {
+    let mut keep = seeds.clone();
+    let mut stack: Vec<(usize, usize)> = seeds.ink_pixels().collect();
     while let Some((x, y)) = stack.pop() {
         for (dx, dy) in Bitmap::NEIGHBOURS8 {
             let (nx, ny) = (x as isize + dx, y as isize + dy);
