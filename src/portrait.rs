@@ -258,11 +258,32 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
 pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
     let threshold = threshold_for(luma, layout, opts.threshold);
     let tt = two_tone(luma, threshold);
-    let lines = opts
-        .lines
-        .as_ref()
-        .map(|p| line_layer(luma, layout.face, p));
+    // The line layer, the windows' detail lines and the skin's blobs read
+    // the photo independently: they run side by side.
+    let (lines, (flrec, blobs)) = rayon::join(
+        || opts.lines.as_ref().map(|p| line_layer(luma, layout.face, p)),
+        || {
+            rayon::join(
+                || detail_lines(luma, layout, &tt, opts),
+                || opts.freckles.then(|| skin_blobs(luma, layout)),
+            )
+        },
+    );
+    let freckles = blobs.map_or_else(Vec::new, |b| away_from_lines(b, layout, lines.as_ref()));
+    Analysis {
+        threshold,
+        two_tone: tt,
+        flrec,
+        lines,
+        freckles,
+        tone: opts.tone.then(|| tone(luma, layout.face.w as f32)),
+    }
+}
 
+/// The detail lines and dots of the five windows (FLRec): each window
+/// enlarged, its edges found, the two-tone contours dropped, thinned and
+/// tracked, in photo pixels.
+fn detail_lines(luma: &GrayImage, layout: &Layout, tt: &Bitmap, opts: &AnalysisOptions) -> FlRec {
     let mut flrec = FlRec {
         width: luma.width(),
         height: luma.height(),
@@ -274,7 +295,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
     for win in &layout.windows {
         let edges = window_edges(luma, win, opts);
         let (sx, sy) = scales(win, &edges);
-        let kept = drop_contours(&edges, win, (sx, sy), &tt, opts.contour_margin);
+        let kept = drop_contours(&edges, win, (sx, sy), tt, opts.contour_margin);
         let skeleton = thin(&kept);
         let tracks = track(&skeleton);
         let to_photo = |(x, y): (u32, u32)| {
@@ -303,19 +324,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
             });
         }
     }
-    let freckles = if opts.freckles {
-        freckles(luma, layout, lines.as_ref())
-    } else {
-        Vec::new()
-    };
-    Analysis {
-        threshold,
-        two_tone: tt,
-        flrec,
-        lines,
-        freckles,
-        tone: opts.tone.then(|| tone(luma, layout.face.w as f32)),
-    }
+    flrec
 }
 
 /// How wide the face is, at most, in the cells of the tone map: its
@@ -430,6 +439,11 @@ fn uncovered_runs(
 /// the corner of an eye or a lip, a strand at the hairline).
 pub const FRECKLE_CLEARANCE: f32 = 0.02;
 
+/// The face width, pixels, at which freckles are sought (a wider face is
+/// scaled down to it): the smallest freckle sought, 0.4 % of the face, is
+/// then about a pixel across, and the line layer works at this scale too.
+pub const FRECKLE_FACE: f32 = 320.0;
+
 /// Freckles and moles on the face: small dark blobs inside the face box
 /// (grown by 10 %), each of freckle size (0.4–1.3 % of the face width in
 /// radius), clearly darker than the skin around it and standing out from
@@ -439,6 +453,12 @@ pub const FRECKLE_CLEARANCE: f32 = 0.02;
 /// brow). Each is assigned to the
 /// window that contains it, or the nearest. Cost: O(face box pixels).
 pub fn freckles(luma: &GrayImage, layout: &Layout, lines: Option<&LineLayer>) -> Vec<Dot> {
+    away_from_lines(skin_blobs(luma, layout), layout, lines)
+}
+
+/// The freckle-like blobs of the face box (grown by 10 %), before the
+/// line layer is consulted.
+fn skin_blobs(luma: &GrayImage, layout: &Layout) -> Vec<Dot> {
     let fw = layout.face.w as f32;
     let r = layout.face.expanded(0.1, luma.width(), luma.height());
     if r.w < 8 || r.h < 8 {
@@ -451,11 +471,46 @@ pub fn freckles(luma: &GrayImage, layout: &Layout, lines: Option<&LineLayer>) ->
             rect: r,
         },
     );
+    // A freckle is a few pixels wide on a face of FRECKLE_FACE pixels; a
+    // larger face is searched at that size (the blob filters' cost grows
+    // with the square of the face).
+    let unit = (fw / FRECKLE_FACE).max(1.0);
+    let img = if unit > 1.0 {
+        let (ww, wh) = (
+            ((img.width() as f32 / unit).round() as usize).max(1),
+            ((img.height() as f32 / unit).round() as usize).max(1),
+        );
+        shrink(&img, ww, wh)
+    } else {
+        img
+    };
+    let unit_x = r.w as f32 / img.width() as f32;
+    let unit_y = r.h as f32 / img.height() as f32;
+    let wf = fw / unit;
     let params = BlobParams {
-        radius: ((0.004 * fw).max(0.8), (0.013 * fw).max(2.0)),
-        noise_radius: 0.05 * fw,
+        radius: ((0.004 * wf).max(0.8), (0.013 * wf).max(2.0)),
+        noise_radius: 0.05 * wf,
         ..BlobParams::default()
     };
+    dark_blobs(&img, &params)
+        .into_iter()
+        .map(|b| {
+            let (x, y) = (r.x as f32 + b.x * unit_x, r.y as f32 + b.y * unit_y);
+            Dot {
+                window: nearest_window(layout, x, y),
+                x: x - 0.5,
+                y: y - 0.5,
+                r: b.r * unit,
+            }
+        })
+        .collect()
+}
+
+/// The blobs `dots` (their centres at `x + 0.5`) that are not on a line
+/// the line layer draws: within [`FRECKLE_CLEARANCE`] of the face width of
+/// its ink, a blob is an eye, a nostril or a brow.
+fn away_from_lines(dots: Vec<Dot>, layout: &Layout, lines: Option<&LineLayer>) -> Vec<Dot> {
+    let fw = layout.face.w as f32;
     let near_line = |x: f32, y: f32, rad: f32| {
         lines.is_some_and(|l| {
             let (cx, cy) = (x / l.unit, y / l.unit);
@@ -472,22 +527,8 @@ pub fn freckles(luma: &GrayImage, layout: &Layout, lines: Option<&LineLayer>) ->
             (y0..=y1).any(|yy| (x0..=x1).any(|xx| l.ink.get(xx, yy)))
         })
     };
-    dark_blobs(&img, &params)
-        .into_iter()
-        .filter_map(|b| {
-            let (x, y) = (r.x as f32 + b.x, r.y as f32 + b.y);
-            // The skin around it: the darkest pixel plus the contrast is the
-            // ring's median.
-            if near_line(x, y, b.r) {
-                return None;
-            }
-            Some(Dot {
-                window: nearest_window(layout, x, y),
-                x: x - 0.5,
-                y: y - 0.5,
-                r: b.r,
-            })
-        })
+    dots.into_iter()
+        .filter(|d| !near_line(d.x + 0.5, d.y + 0.5, d.r))
         .collect()
 }
 

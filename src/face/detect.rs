@@ -7,10 +7,12 @@
 use image::GrayImage;
 
 use super::{rect_clipped, Rect};
+use crate::raster::resize::shrink;
+use crate::raster::GrayF;
 
 const MODEL: &[u8] = include_bytes!("../../assets/model/seeta_fd_frontal_v1.0.bin");
 
-/// Longest side the detector sees: larger photos are box-filtered down
+/// Longest side the detector sees: larger photos are area-averaged down
 /// first, which keeps detection near 0.1 s whatever the photo size.
 const DETECT_SIDE: u32 = 640;
 
@@ -29,7 +31,9 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     let img = if scale < 1.0 {
         let sw = ((w as f32 * scale).round() as u32).max(24);
         let sh = ((h as f32 * scale).round() as u32).max(24);
-        small = image::imageops::resize(luma, sw, sh, image::imageops::FilterType::Triangle);
+        // An area average: it does not alias, and costs a tenth of a
+        // triangle filter at this ratio.
+        small = shrink(&GrayF::from_luma(luma), sw as usize, sh as usize).to_luma();
         &small
     } else {
         luma

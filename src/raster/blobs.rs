@@ -19,6 +19,8 @@
 //! Cost: one Gaussian blur and Laplacian per scale (O(pixels) each), a
 //! sort per scale for the median, and O(r²) per candidate.
 
+use rayon::prelude::*;
+
 use super::edges::gaussian_blur;
 use super::GrayF;
 
@@ -97,7 +99,10 @@ pub fn dark_blobs(img: &GrayF, params: &BlobParams) -> Vec<Blob> {
             med + params.significance * mad.max(1e-6)
         })
         .collect();
-    let mut found = Vec::new();
+    // Candidates (local maxima over space and scale above the outlier
+    // threshold) are cheap to find; the contrast and grain tests look at a
+    // window around each, so they run in parallel.
+    let mut candidates = Vec::new();
     for (k, resp) in responses.iter().enumerate() {
         for y in 1..h - 1 {
             for x in 1..w - 1 {
@@ -112,24 +117,29 @@ pub fn dark_blobs(img: &GrayF, params: &BlobParams) -> Vec<Blob> {
                         })
                     })
                 });
-                if !is_max {
-                    continue;
-                }
-                let r = sigmas[k] * std::f32::consts::SQRT_2;
-                if let Some(contrast) = contrast(img, &fine, x, y, r, params) {
-                    found.push((
-                        v,
-                        Blob {
-                            x: x as f32 + 0.5,
-                            y: y as f32 + 0.5,
-                            r,
-                            contrast,
-                        },
-                    ));
+                if is_max {
+                    candidates.push((v, x, y, sigmas[k] * std::f32::consts::SQRT_2));
                 }
             }
         }
     }
+    let mut found: Vec<(f32, Blob)> = candidates
+        .into_par_iter()
+        .filter_map(|(v, x, y, r)| {
+            contrast(img, &fine, x, y, r, params).map(|contrast| {
+                (
+                    v,
+                    Blob {
+                        x: x as f32 + 0.5,
+                        y: y as f32 + 0.5,
+                        r,
+                        contrast,
+                    },
+                )
+            })
+        })
+        .collect();
+    // Equal responses keep their scan order, so the result is deterministic.
     found.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut kept: Vec<Blob> = Vec::new();
     for (_, b) in found {
