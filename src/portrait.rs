@@ -261,7 +261,11 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
     // The line layer, the windows' detail lines and the skin's blobs read
     // the photo independently: they run side by side.
     let (lines, (flrec, blobs)) = rayon::join(
-        || opts.lines.as_ref().map(|p| line_layer(luma, layout.face, p)),
+        || {
+            opts.lines
+                .as_ref()
+                .map(|p| line_layer(luma, layout.face, p))
+        },
         || {
             rayon::join(
                 || detail_lines(luma, layout, &tt, opts),

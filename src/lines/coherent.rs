@@ -29,7 +29,7 @@ use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
     fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
 };
-use crate::raster::resize::shrink;
+use crate::raster::resize::{enlarge, shrink};
 use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 
@@ -61,6 +61,14 @@ pub struct LineParams {
 /// How much the face box is grown on each side (as a fraction of its size)
 /// to take the region drawn in full: brows, ears, chin and hairline.
 pub const FACE_MARGIN: f32 = 0.25;
+
+/// A face narrower than this many pixels is analysed enlarged to it (by at
+/// most [`MAX_ENLARGE`]): the FDoG's scale is a pixel, which on a small face
+/// would blur an eye's lids into one blob.
+pub const MIN_FACE: f32 = 200.0;
+
+/// The most a small face is enlarged for the line layer.
+pub const MAX_ENLARGE: f32 = 2.0;
 
 impl Default for LineParams {
     fn default() -> Self {
@@ -125,6 +133,8 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
     }
     let scale = if face_width > params.max_face && params.max_face > 0.0 {
         params.max_face / face_width
+    } else if face_width > 0.0 && face_width < MIN_FACE {
+        (MIN_FACE / face_width).min(MAX_ENLARGE)
     } else {
         1.0
     };
@@ -134,20 +144,31 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
     );
     let work = if (ww, wh) == (w, h) {
         GrayF::from_luma(luma)
+    } else if scale > 1.0 {
+        enlarge(&GrayF::from_luma(luma), scale)
     } else {
         shrink(&GrayF::from_luma(luma), ww as usize, wh as usize)
     };
+    let (ww, wh) = (work.width() as u32, work.height() as u32);
     // The size actually used on each axis, after rounding.
     let unit = w as f32 / ww as f32;
     let on_face = face_region(face, unit, ww as usize, wh as usize);
     let flow = tangent_flow(&work, &params.flow);
     let tau_low = params.tau_low.max(params.fdog.tau);
     let lines_of = |he: &GrayF| {
-        let seeds = fdog_lines(he, params.fdog.tau);
+        // Off the face a line must stand out, and so must what it grows
+        // into (half as much): a hair line grown on along the faint grain
+        // of a backdrop would streak across it.
+        let off_face_ok =
+            |x: usize, y: usize, contrast: f32| on_face(x, y) || he.get(x, y) <= -contrast;
+        let (seeds, weak) = (fdog_lines(he, params.fdog.tau), fdog_lines(he, tau_low));
         let seeds = Bitmap::from_fn(seeds.width(), seeds.height(), |x, y| {
-            seeds.get(x, y) && (on_face(x, y) || he.get(x, y) <= -params.background_contrast)
+            seeds.get(x, y) && off_face_ok(x, y, params.background_contrast)
         });
-        grow(&seeds, &fdog_lines(he, tau_low))
+        let weak = Bitmap::from_fn(weak.width(), weak.height(), |x, y| {
+            weak.get(x, y) && off_face_ok(x, y, 0.5 * params.background_contrast)
+        });
+        grow(&seeds, &weak)
     };
     // Iterated FDoG: the lines kept are pasted onto the photo as black and
     // the filter runs again with the same flow, which joins broken lines.
