@@ -172,6 +172,27 @@ pub enum ThresholdSource {
 /// that the dark features have their share of the histogram.
 pub const FACE_HISTOGRAM_MARGIN: f32 = 0.15;
 
+/// The most pixels an enlarged window may have (2048²): a window that
+/// large already resolves a face's finest lines, and each of its pixels
+/// costs about 25 bytes of edge-detection scratch.
+pub const MAX_WINDOW_PIXELS: f32 = 4_194_304.0;
+
+/// The enlargement the windows of `layout` get for a requested `enlarge`:
+/// the same for every window, at most `enlarge`, and small enough that the
+/// largest window stays within [`MAX_WINDOW_PIXELS`] (but never below 1:
+/// a window is never reduced). Cost: constant.
+pub fn window_enlargement(layout: &Layout, enlarge: f32) -> f32 {
+    let largest = layout
+        .windows
+        .iter()
+        .map(|w| w.rect.w as f32 * w.rect.h as f32)
+        .fold(0.0f32, f32::max);
+    if largest <= 0.0 {
+        return enlarge;
+    }
+    enlarge.min((MAX_WINDOW_PIXELS / largest).sqrt()).max(1.0)
+}
+
 /// Settings of the analysis.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalysisOptions {
@@ -179,7 +200,9 @@ pub struct AnalysisOptions {
     pub operator: EdgeOperator,
     /// Its parameters (at the enlarged window's scale).
     pub edge_params: EdgeParams,
-    /// Enlargement of each window before edge detection (default 2).
+    /// Enlargement of each window before edge detection (default 2),
+    /// lowered where a window would exceed [`MAX_WINDOW_PIXELS`] (see
+    /// [`window_enlargement`]).
     pub enlarge: f32,
     /// Detail edges within this many photo pixels of a two-tone boundary
     /// are dropped as main contours (default 2).
@@ -256,6 +279,10 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
 /// the line layer and their distance transforms, plus O(enlarged window
 /// pixels) per window.
 pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
+    let opts = &AnalysisOptions {
+        enlarge: window_enlargement(layout, opts.enlarge),
+        ..opts.clone()
+    };
     let threshold = threshold_for(luma, layout, opts.threshold);
     let tt = two_tone(luma, threshold);
     // The line layer, the windows' detail lines and the skin's blobs read
@@ -748,5 +775,58 @@ pub fn fit_params(style: &Style) -> FitParams {
     FitParams {
         tolerance: style.fit.tolerance,
         corner_angle: style.fit.corner_angle,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::face::layout_from_face;
+
+    fn layout(face: u32, side: u32) -> Layout {
+        let r = Rect {
+            x: 0,
+            y: 0,
+            w: face,
+            h: face,
+        };
+        layout_from_face(r, side, side)
+    }
+
+    #[test]
+    fn large_windows_are_enlarged_less_and_never_reduced() {
+        // A 200-px face: its windows are far below the bound.
+        assert_eq!(window_enlargement(&layout(200, 400), 8.0), 8.0);
+        // A 2400-px face: its largest window (0.44 × 0.3 of the face, and
+        // 0.72 × 0.28 for the forehead) enlarged 8× would be 66 MP.
+        let big = layout(2400, 2400);
+        let f = window_enlargement(&big, 8.0);
+        assert!(f < 8.0 && f >= 1.0, "{f}");
+        for w in &big.windows {
+            let px = w.rect.w as f32 * w.rect.h as f32 * f * f;
+            assert!(px <= MAX_WINDOW_PIXELS * 1.0001, "{:?}: {px}", w.name);
+        }
+        // A window already over the bound is analysed as it is.
+        assert_eq!(window_enlargement(&layout(9000, 9000), 2.0), 1.0);
+    }
+
+    #[test]
+    fn analysis_of_a_huge_window_uses_the_lowered_enlargement() {
+        let luma = GrayImage::from_fn(2400, 2400, |x, y| {
+            image::Luma([if (x / 300 + y / 300) % 2 == 0 {
+                60
+            } else {
+                200
+            }])
+        });
+        let l = layout(2400, 2400);
+        let opts = AnalysisOptions {
+            enlarge: 8.0,
+            lines: None,
+            freckles: false,
+            ..AnalysisOptions::default()
+        };
+        let a = analyze(&luma, &l, &opts);
+        assert_eq!(a.flrec.scale, window_enlargement(&l, 8.0));
     }
 }

@@ -203,6 +203,14 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let style = a.style.load()?;
     let opts = a.analysis.options()?.for_style(&style);
     let photo = load(&a.photo)?;
+    let used = linemorph::portrait::window_enlargement(&photo.layout, opts.enlarge);
+    if used < opts.enlarge {
+        eprintln!(
+            "linemorph: {}: --enlarge {} is lowered to {used:.2} for windows this large (an enlarged window has at most 2048×2048 pixels)",
+            a.photo.photo.display(),
+            opts.enlarge
+        );
+    }
     let (w, h) = photo.rgb.dimensions();
     let mut view = match a.view {
         Some([x, y, vw, vh]) => View {

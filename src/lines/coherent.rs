@@ -438,10 +438,11 @@ mod tests {
                 * (30.0 - (x - 140.0).abs()).clamp(0.0, 1.0);
             image::Luma([(210.0 - 170.0 * ring.max(bar)) as u8])
         });
+        // A face of MIN_FACE: analysed at the photo's size.
         let face = Rect {
             x: 0,
             y: 0,
-            w: 180,
+            w: MIN_FACE as u32,
             h: 100,
         };
         let layer = line_layer(&img, face, &LineParams::default());
@@ -463,6 +464,34 @@ mod tests {
                 .any(|c| c.points.iter().all(|p| p[0] > 100.0)),
             "the bar is solid"
         );
+    }
+
+    #[test]
+    fn a_small_face_is_analysed_enlarged_and_mapped_back() {
+        // Two dark rings 3 px apart, as the lids of a small eye are: on the
+        // photo's own grid the FDoG's blur would merge them.
+        let img = GrayImage::from_fn(100, 100, |x, y| {
+            let d = (x as f32 + 0.5 - 50.0).hypot(y as f32 + 0.5 - 50.0);
+            let ring = |r: f32| 1.0 - (d - r).abs().clamp(0.0, 1.0);
+            image::Luma([(210.0 - 170.0 * ring(20.0).max(ring(23.0))) as u8])
+        });
+        let face = Rect {
+            x: 0,
+            y: 0,
+            w: 100,
+            h: 100,
+        };
+        let layer = line_layer(&img, face, &LineParams::default());
+        assert!((layer.unit - 0.5).abs() < 1e-3, "unit {}", layer.unit);
+        let on = |r: f32| {
+            layer.lines.iter().any(|l| {
+                l.closed
+                    && l.points
+                        .iter()
+                        .all(|p| ((p[0] - 50.0).hypot(p[1] - 50.0) - r).abs() < 1.0)
+            })
+        };
+        assert!(on(20.0) && on(23.0), "both rings, in photo pixels");
     }
 
     #[test]
