@@ -801,7 +801,7 @@ mod tests {
         // 0.72 × 0.28 for the forehead) enlarged 8× would be 66 MP.
         let big = layout(2400, 2400);
         let f = window_enlargement(&big, 8.0);
-        assert!(f < 8.0 && f >= 1.0, "{f}");
+        assert!((1.0..8.0).contains(&f), "{f}");
         for w in &big.windows {
             let px = w.rect.w as f32 * w.rect.h as f32 * f * f;
             assert!(px <= MAX_WINDOW_PIXELS * 1.0001, "{:?}: {px}", w.name);
