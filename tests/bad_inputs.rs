@@ -378,11 +378,35 @@ fn limit_flags_apply_to_real_photos() {
         "big.png: ",
         &["MiB", "--max-alloc"],
     );
+    // A file larger than any photo within the pixel limit could be (8 bytes
+    // a pixel, plus 16 MiB of metadata) is refused from its size, without
+    // being read whole, and the message names the flag to raise.
+    std::fs::write(dir.join("huge.jpg"), vec![0u8; 18 << 20]).unwrap();
+    refused(
+        &dir,
+        &[
+            os("portrait"),
+            os("huge.jpg"),
+            os("-o"),
+            os("out.svg"),
+            os("--max-pixels"),
+            os("1000"),
+        ],
+        1,
+        "huge.jpg: ",
+        &["the file is larger than", "17 MiB", "--max-pixels"],
+    );
+    std::fs::remove_file(dir.join("huge.jpg")).unwrap();
     // Bad limit values are usage errors.
     for bad in [
         ["--max-pixels", "0"],
         ["--max-side", "abc"],
         ["--max-alloc", "1.5"],
+        // Each limit has a ceiling, so sizes stay inside their integer types.
+        ["--max-pixels", "1000000001"],
+        ["--max-side", "65536"],
+        ["--max-alloc", "65537"],
+        ["--max-svg-size", "1025"],
     ] {
         let mut a = with(&[]);
         a.push(os(bad[0]));

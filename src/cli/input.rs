@@ -124,27 +124,27 @@ fn saved_heading(cmd: &clap::Command) -> Option<&'static str> {
 pub struct LimitArgs {
     /// Refuse photos (and SVG drawings) of more than N pixels (width × height), before decoding.
     #[arg(long, value_name = "N", default_value_t = DecodeLimits::DEFAULT.max_pixels,
-          value_parser = parse_positive::<u64>)]
+          value_parser = |s: &str| parse_limit::<u64>(s, MAX_PIXELS_CEILING))]
     pub max_pixels: u64,
     /// Refuse photos (and SVG drawings) wider or taller than PX pixels, before decoding.
     #[arg(long, value_name = "PX", default_value_t = DecodeLimits::DEFAULT.max_side,
-          value_parser = parse_positive::<u32>)]
+          value_parser = |s: &str| parse_limit::<u32>(s, 65_535))]
     pub max_side: u32,
     /// The most memory decoding a photo may take, in MiB (also the largest photo file read).
     #[arg(long, value_name = "MB", default_value_t = DecodeLimits::DEFAULT.max_alloc >> 20,
-          value_parser = parse_positive::<u64>)]
+          value_parser = |s: &str| parse_limit::<u64>(s, 65_536))]
     pub max_alloc: u64,
     /// Refuse SVG files larger than MB MiB.
     #[arg(long, value_name = "MB", default_value_t = SvgLimits::DEFAULT.max_bytes >> 20,
-          value_parser = parse_positive::<u64>)]
+          value_parser = |s: &str| parse_limit::<u64>(s, 1024))]
     pub max_svg_size: u64,
     /// Refuse SVG files of more than N XML nodes.
     #[arg(long, value_name = "N", default_value_t = SvgLimits::DEFAULT.max_nodes,
-          value_parser = parse_positive::<u32>)]
+          value_parser = |s: &str| parse_limit::<u32>(s, 100_000_000))]
     pub max_svg_nodes: u32,
     /// Refuse SVG files that nest elements more than N deep.
     #[arg(long, value_name = "N", default_value_t = SvgLimits::DEFAULT.max_depth,
-          value_parser = parse_positive::<u32>)]
+          value_parser = |s: &str| parse_limit::<u32>(s, 10_000))]
     pub max_svg_depth: u32,
 }
 
@@ -246,6 +246,23 @@ pub struct LodArgs {
 }
 
 /// A whole number >= 1.
+/// The ceiling of `--max-pixels`: a billion pixels (64 GB of work at the
+/// promised 64 bytes a pixel), so that pixel counts and offsets stay far
+/// inside every integer type they pass through.
+pub const MAX_PIXELS_CEILING: u64 = 1_000_000_000;
+
+/// A limit flag's value: a whole number from 1 to `max`.
+fn parse_limit<T>(s: &str, max: u64) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialOrd + From<u8>,
+{
+    let v: T = parse_positive(s)?;
+    match s.trim().parse::<u64>() {
+        Ok(n) if n <= max => Ok(v),
+        _ => Err(format!("must be at most {max}")),
+    }
+}
+
 fn parse_positive<T>(s: &str) -> Result<T, String>
 where
     T: std::str::FromStr + PartialOrd + From<u8>,
@@ -337,10 +354,11 @@ fn is_svg_name(path: &Path) -> bool {
 pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), CliError> {
     let cannot = |e: std::io::Error| CliError::io(path, format!("cannot read: {e}"));
     let by_name = is_svg_name(path);
+    let photo_cap = photo_file_cap(&limits.decode);
     let cap = if by_name {
         limits.svg.max_bytes
     } else {
-        limits.decode.max_alloc.max(limits.svg.max_bytes)
+        photo_cap.max(limits.svg.max_bytes)
     };
     let mut bytes = Vec::new();
     // `-` is standard input, read under the same cap as a file.
@@ -394,19 +412,37 @@ pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), 
         }
         return Ok((art.rgb, true));
     }
-    if bytes.len() as u64 > limits.decode.max_alloc {
+    if bytes.len() as u64 > photo_cap {
+        let (limit, flag) = if photo_cap == limits.decode.max_alloc {
+            ("the allocation limit", "--max-alloc MB")
+        } else {
+            (
+                "the most a photo within the pixel limit can take",
+                "--max-pixels N",
+            )
+        };
         return Err(CliError::io(
             path,
             format!(
-                "the file is larger than the allocation limit of {} MiB{}",
-                limits.decode.max_alloc >> 20,
-                flag_hint("--max-alloc MB")
+                "the file is larger than {limit}, {} MiB{}",
+                photo_cap.div_ceil(1 << 20),
+                flag_hint(flag)
             ),
         ));
     }
     decode(&bytes, limits.decode)
         .map(|rgb| (rgb, false))
         .map_err(|e| CliError::io(path, format!("{e}{}", size_hint(&e, &flag_hint))))
+}
+
+/// The largest photo file worth reading under `limits`: no more than the
+/// allocation limit, nor than the pixel limit's worth of uncompressed
+/// 16-bit RGBA (8 bytes a pixel, the most any accepted format stores) plus
+/// 16 MiB of metadata (EXIF, ICC profiles, thumbnails).
+pub fn photo_file_cap(limits: &DecodeLimits) -> u64 {
+    limits
+        .max_alloc
+        .min(limits.max_pixels.saturating_mul(8).saturating_add(16 << 20))
 }
 
 /// The flag that raises the size limit an image exceeded, if any.

@@ -58,8 +58,8 @@ impl Rect {
     pub fn contains(&self, x: f32, y: f32) -> bool {
         x >= self.x as f32
             && y >= self.y as f32
-            && x <= (self.x + self.w) as f32
-            && y <= (self.y + self.h) as f32
+            && x <= (self.x as u64 + self.w as u64) as f32
+            && y <= (self.y as u64 + self.h as u64) as f32
     }
 }
 
@@ -164,5 +164,23 @@ impl Layout {
     /// The window with the given name.
     pub fn window(&self, name: WindowName) -> Option<&Window> {
         self.windows.iter().find(|w| w.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_box_at_the_end_of_the_coordinate_range_contains_its_points() {
+        // x + w overflows u32: the box must still contain its own centre.
+        let r = Rect {
+            x: u32::MAX - 10,
+            y: 5,
+            w: 100,
+            h: 10,
+        };
+        assert!(r.contains(u32::MAX as f32 - 5.0, 10.0));
+        assert!(!r.fits_in(u32::MAX, 100));
     }
 }
