@@ -76,13 +76,15 @@ impl Portrait {
     }
 
     /// A photo's luma with a full layout (face box and windows), used as
-    /// it is.
-    pub fn with_layout(luma: GrayImage, layout: Layout) -> Portrait {
-        Portrait {
+    /// it is; an error (see [`Layout::check`]) if it does not fit the photo.
+    pub fn with_layout(luma: GrayImage, layout: Layout) -> Result<Portrait, crate::Error> {
+        let (w, h) = luma.dimensions();
+        layout.check(w, h).map_err(crate::Error::Regions)?;
+        Ok(Portrait {
             luma,
             layout,
             art: false,
-        }
+        })
     }
 
     /// Line art rendered on white (its luma): its ink is the drawing, and
@@ -279,6 +281,15 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
 /// the line layer and their distance transforms, plus O(enlarged window
 /// pixels) per window.
 pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
+    // A layout that does not fit the photo would read outside it.
+    let (w, h) = luma.dimensions();
+    let clipped;
+    let layout = if layout.check(w, h).is_ok() {
+        layout
+    } else {
+        clipped = layout.clipped(w, h);
+        &clipped
+    };
     let opts = &AnalysisOptions {
         enlarge: window_enlargement(layout, opts.enlarge),
         ..opts.clone()
@@ -323,7 +334,8 @@ fn detail_lines(luma: &GrayImage, layout: &Layout, tt: &Bitmap, opts: &AnalysisO
         lines: Vec::new(),
         dots: Vec::new(),
     };
-    for win in &layout.windows {
+    let (w, h) = luma.dimensions();
+    for win in layout.windows.iter().filter(|w_| w_.rect.fits_in(w, h)) {
         let edges = window_edges(luma, win, opts);
         let (sx, sy) = scales(win, &edges);
         let kept = drop_contours(&edges, win, (sx, sy), tt, opts.contour_margin);
@@ -808,6 +820,24 @@ mod tests {
         }
         // A window already over the bound is analysed as it is.
         assert_eq!(window_enlargement(&layout(9000, 9000), 2.0), 1.0);
+    }
+
+    #[test]
+    fn a_layout_outside_the_photo_is_refused_or_clipped_never_read_outside() {
+        let luma = GrayImage::from_fn(120, 100, |x, _| image::Luma([(x * 2) as u8]));
+        let mut l = layout(120, 120);
+        l.height = 100;
+        // The face box and windows of a 120×120 photo on a 120×100 one: the
+        // box and the lower windows reach past its bottom.
+        let e = Portrait::with_layout(luma.clone(), l.clone())
+            .err()
+            .expect("refused");
+        assert!(e.to_string().contains("not inside"), "{e}");
+        // The analysis itself clips rather than reading outside.
+        let a = analyze(&luma, &l, &AnalysisOptions::default());
+        assert_eq!(a.two_tone.width(), 120);
+        let fits = l.clipped(120, 100);
+        assert!(Portrait::with_layout(luma, fits).is_ok());
     }
 
     #[test]

@@ -12,9 +12,9 @@ use linemorph::raster::dt::Metric;
 use linemorph::raster::Bitmap;
 use linemorph::render::html::player_html;
 use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
-use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Portrait, Shade};
+use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Shade};
 
-use super::input::{load, read_input, LimitArgs, LoadedPhoto, PhotoArgs};
+use super::input::{load, read_input, LimitArgs, PhotoArgs};
 use super::output::{check_distinct, check_not_input, is_stdio, AtomicFile, FrameFolder, Staged};
 use super::progress::Progress;
 use super::style::StyleArg;
@@ -247,14 +247,6 @@ fn animation_error(e: AnimationError, inputs: &[PathBuf]) -> CliError {
     }
 }
 
-fn portrait_of(p: LoadedPhoto) -> Portrait {
-    if p.art {
-        Portrait::line_art(p.luma, p.layout.face)
-    } else {
-        Portrait::with_layout(p.luma, p.layout)
-    }
-}
-
 /// Runs `linemorph animate`.
 pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
     let (kind, opts) = a.flags.options(&a.inputs)?;
@@ -267,7 +259,7 @@ pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
             limits,
             ..PhotoArgs::plain(path.clone())
         })?;
-        portraits.push(portrait_of(photo));
+        portraits.push(photo.into_portrait(path)?);
         progress.set(i + 1);
     }
     if a.no_align {

@@ -12,7 +12,6 @@ use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::pdf::{drawing_pdf, PageSetup};
 use linemorph::render::svg::{gzip, to_svg};
 use linemorph::render::View;
-use linemorph::Portrait;
 
 use super::input::{load, PhotoArgs};
 use super::output::{png_bytes, write_atomic};
@@ -107,11 +106,7 @@ fn render_one(
         return Ok(false);
     }
     let loaded = load(&PhotoArgs::plain(photo.to_path_buf()))?;
-    let portrait = if loaded.art {
-        Portrait::line_art(loaded.luma, loaded.layout.face)
-    } else {
-        Portrait::with_layout(loaded.luma, loaded.layout)
-    };
+    let portrait = loaded.into_portrait(photo)?;
     let (w, h) = portrait.size();
     let view = View::whole(w, h);
     let drawing = portrait.drawing(style).rounded(1);

@@ -338,6 +338,19 @@ pub struct LoadedPhoto {
     pub art: bool,
 }
 
+impl LoadedPhoto {
+    /// The library's portrait of this photo (or line art), read from
+    /// `path`.
+    pub fn into_portrait(self, path: &Path) -> Result<linemorph::Portrait, CliError> {
+        if self.art {
+            Ok(linemorph::Portrait::line_art(self.luma, self.layout.face))
+        } else {
+            linemorph::Portrait::with_layout(self.luma, self.layout)
+                .map_err(|e| CliError::io(path, e.to_string()))
+        }
+    }
+}
+
 /// Whether a path names an SVG file by its extension.
 fn is_svg_name(path: &Path) -> bool {
     path.extension()

@@ -165,6 +165,71 @@ impl Layout {
     pub fn window(&self, name: WindowName) -> Option<&Window> {
         self.windows.iter().find(|w| w.name == name)
     }
+
+    /// Whether this layout can be used on a `width × height` photo: made
+    /// for that size, its face box and every window non-empty and inside
+    /// the photo, and each of the five windows present once. The message
+    /// says what is wrong. Cost: constant.
+    pub fn check(&self, width: u32, height: u32) -> Result<(), String> {
+        if (self.width, self.height) != (width, height) {
+            return Err(format!(
+                "the layout is for a {}×{} photo, not {width}×{height}",
+                self.width, self.height
+            ));
+        }
+        let outside = |r: &Rect| {
+            format!(
+                "{},{},{},{} is empty or not inside the {width}×{height} photo",
+                r.x, r.y, r.w, r.h
+            )
+        };
+        if !self.face.fits_in(width, height) {
+            return Err(format!("the face box {}", outside(&self.face)));
+        }
+        for name in WindowName::ALL {
+            let mut found = self.windows.iter().filter(|w| w.name == name);
+            match (found.next(), found.next()) {
+                (None, _) => return Err(format!("the {} window is missing", name.as_str())),
+                (Some(_), Some(_)) => {
+                    return Err(format!("the {} window appears twice", name.as_str()))
+                }
+                (Some(w), None) if !w.rect.fits_in(width, height) => {
+                    return Err(format!("the {} window {}", name.as_str(), outside(&w.rect)))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// This layout for a `width × height` photo with its face box and
+    /// windows clipped to it (an empty one becomes a 1×1 box at the nearest
+    /// corner), so that reading the photo through it stays in bounds.
+    pub fn clipped(&self, width: u32, height: u32) -> Layout {
+        let clip = |r: Rect| {
+            let x = r.x.min(width.saturating_sub(1));
+            let y = r.y.min(height.saturating_sub(1));
+            Rect {
+                x,
+                y,
+                w: r.w.min(width - x.min(width)).max(1),
+                h: r.h.min(height - y.min(height)).max(1),
+            }
+        };
+        Layout {
+            width,
+            height,
+            face: clip(self.face),
+            windows: self
+                .windows
+                .iter()
+                .map(|w| Window {
+                    name: w.name,
+                    rect: clip(w.rect),
+                })
+                .collect(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -182,5 +247,42 @@ mod tests {
         };
         assert!(r.contains(u32::MAX as f32 - 5.0, 10.0));
         assert!(!r.fits_in(u32::MAX, 100));
+    }
+
+    #[test]
+    fn layouts_are_checked_and_clipped() {
+        let face = Rect {
+            x: 10,
+            y: 10,
+            w: 100,
+            h: 100,
+        };
+        let good = layout_from_face(face, 200, 150);
+        assert_eq!(good.check(200, 150), Ok(()));
+        assert!(good.check(100, 150).unwrap_err().contains("200×150"));
+        let mut bad = good.clone();
+        bad.windows[2].rect.x = 190;
+        let e = bad.check(200, 150).unwrap_err();
+        assert!(e.contains("window") && e.contains("190,"), "{e}");
+        let clipped = bad.clipped(200, 150);
+        assert_eq!(clipped.check(200, 150), Ok(()));
+        let mut twice = good.clone();
+        twice.windows[1].name = twice.windows[0].name;
+        assert!(twice.check(200, 150).unwrap_err().contains("twice"));
+        twice.windows.pop();
+        assert!(twice.check(200, 150).is_err());
+        // Even a layout wholly outside a tiny photo clips to something usable.
+        let far = Layout {
+            width: 5,
+            height: 5,
+            face: Rect {
+                x: 900,
+                y: 900,
+                w: 0,
+                h: 0,
+            },
+            windows: good.windows.clone(),
+        };
+        assert_eq!(far.clipped(5, 5).check(5, 5), Ok(()));
     }
 }
