@@ -829,9 +829,7 @@ mod tests {
         l.height = 100;
         // The face box and windows of a 120×120 photo on a 120×100 one: the
         // box and the lower windows reach past its bottom.
-        let e = Portrait::with_layout(luma.clone(), l.clone())
-            .err()
-            .expect("refused");
+        let e = Portrait::with_layout(luma.clone(), l.clone()).expect_err("refused");
         assert!(e.to_string().contains("not inside"), "{e}");
         // The analysis itself clips rather than reading outside.
         let a = analyze(&luma, &l, &AnalysisOptions::default());
