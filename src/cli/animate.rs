@@ -12,6 +12,8 @@ use linemorph::raster::dt::Metric;
 use linemorph::raster::Bitmap;
 use linemorph::render::html::player_html;
 use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
+use rayon::prelude::*;
+
 use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Shade};
 
 use super::input::{load, read_input, LimitArgs, PhotoArgs};
@@ -253,15 +255,22 @@ pub fn run(a: AnimateArgs, quiet: bool) -> Result<(), CliError> {
     let style = a.flags.style.load()?;
     let progress = Progress::new(!quiet, a.inputs.len() as u64, "reading");
     let limits = a.limits.input_limits();
-    let mut portraits = Vec::with_capacity(a.inputs.len());
-    for (i, path) in a.inputs.iter().enumerate() {
-        let photo = load(&PhotoArgs {
-            limits,
-            ..PhotoArgs::plain(path.clone())
-        })?;
-        portraits.push(photo.into_portrait(path)?);
-        progress.set(i + 1);
-    }
+    // The photos are read and their faces found side by side; the first
+    // failure in input order is the one reported.
+    let loaded: Vec<Result<_, CliError>> = a
+        .inputs
+        .par_iter()
+        .map(|path| {
+            let photo = load(&PhotoArgs {
+                limits,
+                ..PhotoArgs::plain(path.clone())
+            })?;
+            let portrait = photo.into_portrait(path)?;
+            progress.step();
+            Ok(portrait)
+        })
+        .collect();
+    let portraits = loaded.into_iter().collect::<Result<Vec<_>, _>>()?;
     if a.no_align {
         let first = portraits[0].size();
         if let Some((i, p)) = portraits

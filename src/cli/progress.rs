@@ -33,6 +33,11 @@ impl Progress {
         self.bar.set_position(pos as u64);
     }
 
+    /// Advances the bar by one step (from any thread).
+    pub fn step(&self) {
+        self.bar.inc(1);
+    }
+
     /// Relabels the bar and starts it over with `len` steps.
     pub fn restart(&self, len: u64, what: &str) {
         self.bar.set_length(len);

@@ -65,7 +65,7 @@ pub const FACE_MARGIN: f32 = 0.25;
 /// A face narrower than this many pixels is analysed enlarged to it (by at
 /// most [`MAX_ENLARGE`]): the FDoG's scale is a pixel, which on a small face
 /// would blur an eye's lids into one blob.
-pub const MIN_FACE: f32 = 200.0;
+pub const MIN_FACE: f32 = 150.0;
 
 /// The most a small face is enlarged for the line layer.
 pub const MAX_ENLARGE: f32 = 2.0;
@@ -476,10 +476,10 @@ mod tests {
             image::Luma([(210.0 - 170.0 * ring(20.0).max(ring(23.0))) as u8])
         });
         let face = Rect {
-            x: 0,
-            y: 0,
-            w: 100,
-            h: 100,
+            x: 12,
+            y: 12,
+            w: 75,
+            h: 75,
         };
         let layer = line_layer(&img, face, &LineParams::default());
         assert!((layer.unit - 0.5).abs() < 1e-3, "unit {}", layer.unit);
