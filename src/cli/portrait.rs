@@ -11,7 +11,7 @@ use linemorph::render::drawing::{decimals_for, Drawing};
 use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::pdf::{drawing_pdf, PageSetup};
-use linemorph::render::plotter::{order, pen_lines, place, plotter_svg, travel, Order, Paper};
+use linemorph::render::plotter::{plot, Order, Paper};
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::{gzip, to_svg, to_svg_at};
 use linemorph::render::{render_two_tone, View};
@@ -294,30 +294,22 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
 /// The plotter SVG of a scene on `paper`, its lines ordered per pen as the
 /// flags ask; prints the pen-down and pen-up lengths on stderr.
 fn plotter_bytes(scene: &Scene, style: &Style, paper: &Paper, a: &PortraitArgs) -> Vec<u8> {
-    let paper = paper.oriented_for(scene.width as f32, scene.height as f32);
     let how = match a.plot_order {
         PlotOrder::None => Order::AsIs,
         PlotOrder::Greedy => Order::Greedy,
         PlotOrder::Optimized => Order::Optimized,
     };
-    let mut pens = place(&pen_lines(scene, style), scene.width, scene.height, &paper);
-    let (mut down, mut up, mut lines) = (0.0, 0.0, 0);
-    for pen in &mut pens {
-        pen.lines = order(std::mem::take(&mut pen.lines), [0.0, 0.0], how);
-        let (d, u) = travel(&pen.lines, [0.0, 0.0]);
-        down += d;
-        up += u;
-        lines += pen.lines.len();
-    }
+    let p = plot(scene, style, paper, how, a.pen_width);
     eprintln!(
-        "plotter: {lines} lines for {} pen(s) on {}×{} mm: pen down {:.2} m, pen up {:.2} m",
-        pens.len(),
-        paper.width,
-        paper.height,
-        down / 1000.0,
-        up / 1000.0
+        "plotter: {} lines for {} pen(s) on {}×{} mm: pen down {:.2} m, pen up {:.2} m",
+        p.lines,
+        p.pens,
+        p.paper.width,
+        p.paper.height,
+        p.down / 1000.0,
+        p.up / 1000.0
     );
-    plotter_svg(&pens, &paper, a.pen_width).into_bytes()
+    p.svg.into_bytes()
 }
 
 /// The drawing encoded as the output asks: the viewer page (with the level

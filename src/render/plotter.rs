@@ -482,6 +482,47 @@ impl Paper {
     }
 }
 
+/// A scene made ready for a pen plotter: the SVG and what the pens travel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plot {
+    /// The plotter SVG (see [`plotter_svg`]).
+    pub svg: String,
+    /// The sheet actually used (turned to landscape for a wide scene).
+    pub paper: Paper,
+    /// Number of pens (one per colour).
+    pub pens: usize,
+    /// Number of lines, all pens.
+    pub lines: usize,
+    /// Pen-down length, mm.
+    pub down: f64,
+    /// Pen-up travel, mm, each pen starting from the sheet's corner.
+    pub up: f64,
+}
+
+/// The whole plotter job for a scene: its lines per pen, placed on
+/// `paper` (turned to suit the scene), ordered `how` from the sheet's
+/// corner, drawn `pen_mm` wide in the preview. Cost: that of [`order`].
+pub fn plot(scene: &Scene, style: &Style, paper: &Paper, how: Order, pen_mm: f32) -> Plot {
+    let paper = paper.oriented_for(scene.width as f32, scene.height as f32);
+    let mut pens = place(&pen_lines(scene, style), scene.width, scene.height, &paper);
+    let (mut down, mut up, mut lines) = (0.0, 0.0, 0);
+    for pen in &mut pens {
+        pen.lines = order(std::mem::take(&mut pen.lines), [0.0, 0.0], how);
+        let (d, u) = travel(&pen.lines, [0.0, 0.0]);
+        down += d;
+        up += u;
+        lines += pen.lines.len();
+    }
+    Plot {
+        svg: plotter_svg(&pens, &paper, pen_mm),
+        pens: pens.len(),
+        paper,
+        lines,
+        down,
+        up,
+    }
+}
+
 /// The plotter SVG: the sheet in millimetres, one Inkscape layer per pen
 /// (`inkscape:label="1 #1c1611"`, in pen order), each line a path of
 /// straight segments to 0.01 mm, stroked `pen_mm` wide for the preview.
