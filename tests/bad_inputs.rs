@@ -657,7 +657,8 @@ fn style_that_does_not_exist() {
 
 // ----- regions files -------------------------------------------------------
 
-/// A regions file for grace_hopper.jpg (512×600) with window `i` replaced.
+/// The regions file of grace_hopper.jpg (512×600), as detection lays it
+/// out, with window `i` replaced.
 fn regions_json(window: Option<(usize, &str)>) -> String {
     let mut windows = [
         r#"{"name":"LE","x":263,"y":156,"w":93,"h":64}"#,
@@ -695,10 +696,21 @@ fn regions_refused(name: &str, text: &str, needles: &[&str]) {
     );
 }
 
+/// A regions file that parses is what the portrait is analysed with: moved
+/// 270 px down from where the face is, onto the uniform (clear of every
+/// detected box), the record holds those windows and its lines lie in them.
+/// The uniform has few long lines, so all are kept.
 #[test]
 fn regions_file_that_parses_is_accepted() {
     let dir = scratch("regions-ok");
-    std::fs::write(dir.join("r.json"), regions_json(None)).unwrap();
+    let text = regions_json(None);
+    let mut moved: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let down = |r: &mut serde_json::Value| r["y"] = (r["y"].as_u64().unwrap() + 270).into();
+    down(&mut moved["face"]);
+    for w in moved["windows"].as_array_mut().unwrap() {
+        down(w);
+    }
+    std::fs::write(dir.join("r.json"), moved.to_string()).unwrap();
     let out = run(
         &dir,
         &[
@@ -706,6 +718,10 @@ fn regions_file_that_parses_is_accepted() {
             sample("grace_hopper.jpg").as_os_str(),
             os("--regions"),
             os("r.json"),
+            os("--flrec"),
+            os("rec.json"),
+            os("--min-length"),
+            os("0"),
             os("-o"),
             os("new.svg"),
         ],
@@ -715,6 +731,32 @@ fn regions_file_that_parses_is_accepted() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("rec.json")).unwrap()).unwrap();
+    assert_eq!(rec["windows"], moved["windows"]);
+    let lines = rec["lines"].as_array().unwrap();
+    for w in moved["windows"].as_array().unwrap() {
+        assert!(
+            lines.iter().any(|l| l["window"] == w["name"]),
+            "no line in {w}"
+        );
+    }
+    for line in lines {
+        let w = moved["windows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|w| w["name"] == line["window"])
+            .expect("a line names one of the given windows");
+        let [x, y, ww, wh] = ["x", "y", "w", "h"].map(|k| w[k].as_f64().unwrap());
+        for p in line["points"].as_array().unwrap() {
+            let (px, py) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+            assert!(
+                px >= x && py >= y && px < x + ww && py < y + wh,
+                "({px},{py}) outside {w}"
+            );
+        }
+    }
 }
 
 #[test]

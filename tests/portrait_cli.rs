@@ -170,13 +170,143 @@ fn regions_round_trip_through_json() {
     let (fx, fw) = (f["x"].as_f64().unwrap(), f["w"].as_f64().unwrap());
     assert!(fw > 70.0 && fw < 200.0, "face width {fw}");
     assert!(fx > 120.0 && fx + fw < 330.0, "face x {fx}");
-    // Fed back, it is accepted and gives the same record windows.
+
+    // The same layout moved down onto the suit, clear of every detected
+    // box: whatever is drawn or recorded there can only come from the file.
+    let mut moved = v.clone();
+    let shift = |r: &mut Value| {
+        let y = r["y"].as_u64().unwrap();
+        r["y"] = (y + REGIONS_SHIFT).into();
+    };
+    shift(&mut moved["face"]);
+    for w in moved["windows"].as_array_mut().unwrap() {
+        shift(w);
+    }
+    let detected = boxes(&v);
+    let mut given = boxes(&moved);
+    // Freckles are sought a little beyond the face box.
+    let freckle_box = grown(given.iter().find(|(n, _)| n == "face").unwrap().1, 0.1);
+    given.push(("freckle area".to_owned(), freckle_box));
+    for (name, r) in &given {
+        assert!(r[1] + r[3] <= 512.0, "{name} {r:?} leaves the photo");
+        for (other, d) in &detected {
+            assert!(
+                disjoint(*r, *d),
+                "moved {name} {r:?} meets detected {other} {d:?}"
+            );
+        }
+    }
+    let moved_json = dir.join("moved.json");
+    std::fs::write(&moved_json, moved.to_string()).unwrap();
+
+    // `regions --regions` lays out what it is given, not what it finds.
+    let back = dir.join("back.json");
+    run_ok(
+        bin()
+            .arg("regions")
+            .arg(sample("astronaut.png"))
+            .arg("--regions")
+            .arg(&moved_json)
+            .arg("-o")
+            .arg(dir.join("o2.png"))
+            .arg("--json")
+            .arg(&back),
+    );
+    let back: Value = serde_json::from_str(&std::fs::read_to_string(&back).unwrap()).unwrap();
+    assert_eq!(back, moved);
+
+    // The portrait's detail lines are sought in the given windows; the
+    // suit has few long ones, so all are kept.
     let rec = flrec(
         "astronaut.png",
-        &["--regions", json.to_str().unwrap()],
+        &[
+            "--regions",
+            moved_json.to_str().unwrap(),
+            "--min-length",
+            "0",
+        ],
         &dir,
     );
-    assert_eq!(rec["windows"][0]["x"], v["windows"][0]["x"]);
+    assert_eq!(rec["windows"], moved["windows"]);
+    assert_lines_inside(&rec, &boxes(&moved), freckle_box);
+}
+
+/// How far down `regions_round_trip_through_json` moves the detected
+/// layout, in pixels.
+const REGIONS_SHIFT: u64 = 250;
+
+/// The face box and the windows of a regions or record JSON, by name, as
+/// `[x, y, w, h]`.
+fn boxes(v: &Value) -> Vec<(String, [f64; 4])> {
+    let rect = |r: &Value| ["x", "y", "w", "h"].map(|k| r[k].as_f64().unwrap());
+    let mut out: Vec<(String, [f64; 4])> = v["windows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| (w["name"].as_str().unwrap().to_owned(), rect(w)))
+        .collect();
+    if !v["face"].is_null() {
+        out.push(("face".to_owned(), rect(&v["face"])));
+    }
+    out
+}
+
+/// `r` grown by `f` of its size on every side.
+fn grown([x, y, w, h]: [f64; 4], f: f64) -> [f64; 4] {
+    [
+        x - f * w,
+        y - f * h,
+        w * (1.0 + 2.0 * f),
+        h * (1.0 + 2.0 * f),
+    ]
+}
+
+fn disjoint(a: [f64; 4], b: [f64; 4]) -> bool {
+    a[0] + a[2] <= b[0] || b[0] + b[2] <= a[0] || a[1] + a[3] <= b[1] || b[1] + b[3] <= a[1]
+}
+
+/// A record has lines in every window, every point of a line lies inside the window of
+/// `windows` it names, and every dot inside its window too or, for a
+/// freckle (a dot with a radius), inside `freckles`.
+fn assert_lines_inside(rec: &Value, windows: &[(String, [f64; 4])], freckles: [f64; 4]) {
+    let window = |name: &Value| {
+        let name = name.as_str().unwrap();
+        windows
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("no window {name}"))
+            .1
+    };
+    let inside =
+        |[x, y, w, h]: [f64; 4], px: f64, py: f64| px >= x && py >= y && px < x + w && py < y + h;
+    let lines = rec["lines"].as_array().unwrap();
+    for w in rec["windows"].as_array().unwrap() {
+        assert!(
+            lines.iter().any(|l| l["window"] == w["name"]),
+            "no line in {w}"
+        );
+    }
+    for line in lines {
+        let r = window(&line["window"]);
+        for p in line["points"].as_array().unwrap() {
+            let (px, py) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+            assert!(
+                inside(r, px, py),
+                "({px},{py}) outside {} {r:?}",
+                line["window"]
+            );
+        }
+    }
+    for dot in rec["dots"].as_array().into_iter().flatten() {
+        let r = window(&dot["window"]);
+        let (px, py) = (dot["x"].as_f64().unwrap(), dot["y"].as_f64().unwrap());
+        let freckle = dot["r"].as_f64().is_some_and(|r| r > 0.0);
+        assert!(
+            inside(r, px, py) || (freckle && inside(freckles, px, py)),
+            "dot {dot} outside {} {r:?}",
+            dot["window"]
+        );
+    }
 }
 
 #[test]
@@ -190,8 +320,93 @@ fn edges_sheet_is_written() {
             .args(["--window", "LE", "-o"])
             .arg(&out),
     );
-    let img = image::open(&out).unwrap();
+    let img = image::open(&out).unwrap().to_luma8();
     assert!(img.width() > 200 && img.height() > 100);
+    // The window and one tile per operator, laid out on a grey ground.
+    let tiles = solid_tiles(&img);
+    let ops = linemorph::raster::edges::EdgeOperator::ALL.len();
+    assert_eq!(tiles.len(), ops, "edge tiles: {tiles:?}");
+    let (tw, th) = (tiles[0].2, tiles[0].3);
+    assert!(tiles.iter().all(|t| (t.2, t.3) == (tw, th)), "{tiles:?}");
+    let mut maps: Vec<Vec<bool>> = Vec::new();
+    for &(x0, y0, w, h) in &tiles {
+        let ink: Vec<bool> = (y0..y0 + h)
+            .flat_map(|y| (x0..x0 + w).map(move |x| (x, y)))
+            .map(|(x, y)| img.get_pixel(x, y).0[0] == 0)
+            .collect();
+        let n = ink.iter().filter(|&&i| i).count();
+        // Edges of an eye: some ink, far from all of it.
+        assert!(
+            n >= 50 && n * 3 < ink.len(),
+            "tile at ({x0},{y0}): {n} of {} pixels ink",
+            ink.len()
+        );
+        maps.push(ink);
+    }
+    maps.sort();
+    maps.dedup();
+    assert!(
+        maps.len() >= ops - 1,
+        "only {} different edge maps from {ops} operators",
+        maps.len()
+    );
+    // The window itself comes first, one cell left of the first edge tile
+    // of the top row, in grey levels of the photo.
+    let (x1, y1, ..) = tiles[0];
+    let pitch = tiles[1].0 - x1;
+    assert_eq!(tiles[1].1, y1, "the first two edge tiles share a row");
+    let x0 = x1.checked_sub(pitch).expect("room for the window tile");
+    let mut levels = [false; 256];
+    for y in y1..y1 + th {
+        for x in x0..x0 + tw {
+            levels[img.get_pixel(x, y).0[0] as usize] = true;
+        }
+    }
+    let distinct = levels.iter().filter(|&&l| l).count();
+    assert!(distinct >= 32, "the window tile has {distinct} grey levels");
+}
+
+/// The edge-map tiles of a contact sheet, as `(x, y, w, h)` in reading
+/// order: the 4-connected regions of pure black and white that fill their
+/// bounding box and are large. The ground is grey and the labels are small,
+/// so neither counts; the photo's tile is not pure black and white.
+fn solid_tiles(img: &image::GrayImage) -> Vec<(u32, u32, u32, u32)> {
+    let (w, h) = img.dimensions();
+    let bw = |x: u32, y: u32| matches!(img.get_pixel(x, y).0[0], 0 | 255);
+    let mut seen = vec![false; (w * h) as usize];
+    let mut tiles = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            if seen[(y * w + x) as usize] || !bw(x, y) {
+                continue;
+            }
+            seen[(y * w + x) as usize] = true;
+            let (mut x0, mut y0, mut x1, mut y1, mut n) = (x, y, x, y, 0u64);
+            let mut stack = vec![(x, y)];
+            while let Some((px, py)) = stack.pop() {
+                n += 1;
+                (x0, y0, x1, y1) = (x0.min(px), y0.min(py), x1.max(px), y1.max(py));
+                let next = [
+                    (px.wrapping_sub(1), py),
+                    (px + 1, py),
+                    (px, py.wrapping_sub(1)),
+                    (px, py + 1),
+                ];
+                for (qx, qy) in next {
+                    if qx < w && qy < h && !seen[(qy * w + qx) as usize] && bw(qx, qy) {
+                        seen[(qy * w + qx) as usize] = true;
+                        stack.push((qx, qy));
+                    }
+                }
+            }
+            let (tw, th) = (x1 - x0 + 1, y1 - y0 + 1);
+            if n == u64::from(tw) * u64::from(th) && tw >= 20 && th >= 20 {
+                tiles.push((x0, y0, tw, th));
+            }
+        }
+    }
+    tiles.sort_by_key(|&(x, y, ..)| (y, x));
+    tiles
 }
 
 fn run_err(args: &[&str]) -> (i32, String) {
@@ -266,7 +481,7 @@ fn bad_inputs_get_one_line_errors() {
         let (got, err) = run_err(&args);
         assert_eq!(got, code, "{args:?}: {err}");
         assert!(err.contains(msg), "{args:?}: {err}");
-        assert!(err.trim_end().lines().count() <= 3, "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(!out.exists(), "{args:?} left an output");
     }
 }
