@@ -1,8 +1,8 @@
 //! Bounded stand-ins for the fuzzers in `fuzz/`: random small inputs through
 //! the decode-free pipeline (analysis, drawing in every style and in random
-//! styles, SVG) and through the bitmap algorithms. They assert little more
-//! than "does not panic"; the fuzz targets' own checks come along by
-//! running their bodies (`fuzz/src/lib.rs`, included below). Inputs that
+//! styles, SVG, and in random styles the raster too) and through the bitmap
+//! algorithms. They assert little more than "does not panic"; the fuzz
+//! targets' own checks come along by running their bodies (`fuzz/src/lib.rs`, included below). Inputs that
 //! once crashed a fuzzer are kept in `tests/data/fuzz/<target>-<n>.bin` and
 //! replayed by [`fuzz_crash_inputs_do_not_panic`].
 
@@ -14,9 +14,11 @@ use std::time::{Duration, Instant};
 use image::GrayImage;
 use proptest::prelude::*;
 
+use linemorph::face::{layout_from_face, Layout, Rect};
 use linemorph::style::{
     builtin, builtin_names, parse_style, BaseMode, Cap, Color, Dots, Join, Style,
 };
+use linemorph::Portrait;
 
 #[allow(dead_code)]
 #[path = "../fuzz/src/lib.rs"]
@@ -207,6 +209,18 @@ fn style_text() -> impl Strategy<Value = String> {
         })
 }
 
+/// The layout `fuzz_bodies::portrait_svg` draws with: a face box of half
+/// the photo, centred.
+fn centred_layout(w: u32, h: u32) -> Layout {
+    let face = Rect {
+        x: w / 4,
+        y: h / 4,
+        w: (w / 2).max(1),
+        h: (h / 2).max(1),
+    };
+    layout_from_face(face, w, h)
+}
+
 /// The pipeline on `luma` with a centred face box, in `style`; the SVG.
 fn portrait_svg(luma: &GrayImage, style: &Style) -> String {
     fuzz_bodies::portrait_svg(luma, style)
@@ -225,6 +239,12 @@ proptest! {
     #[test]
     fn portrait_in_random_styles(luma in photo(), style in style()) {
         portrait_svg(&luma, &style);
+        let size = luma.dimensions();
+        let layout = centred_layout(size.0, size.1);
+        let raster = Portrait::with_layout(luma, layout)
+            .raster(&style)
+            .expect("a photo of at most 64×64 has a canvas");
+        prop_assert_eq!(raster.dimensions(), size);
     }
 
     #[test]
@@ -520,9 +540,12 @@ fn fuzz_bitmap_1_fit_at_zero_tolerance_returns() {
 #[test]
 fn fuzz_crash_inputs_do_not_panic() {
     let dir = fuzz_data("");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return;
-    };
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| {
+        panic!(
+            "cannot read the saved fuzz inputs in {}: {e}",
+            dir.display()
+        )
+    });
     let mut paths: Vec<PathBuf> = entries
         .map(|e| e.unwrap().path())
         .filter(|p| {
@@ -531,6 +554,12 @@ fn fuzz_crash_inputs_do_not_panic() {
         })
         .collect();
     paths.sort();
+    // An empty sweep would pass whatever the code does.
+    assert!(
+        !paths.is_empty(),
+        "no saved fuzz inputs besides {NAMED:?} in {}",
+        dir.display()
+    );
     let failures: Vec<String> = paths.iter().filter_map(|p| replay(p).err()).collect();
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
@@ -541,9 +570,14 @@ fn fuzz_seeds_do_not_panic() {
     let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
     let mut n = 0;
     for target in ["style", "regions", "photo", "bitmap", "svg"] {
-        let Ok(entries) = std::fs::read_dir(corpus.join(target)) else {
-            continue;
-        };
+        let folder = corpus.join(target);
+        let entries = std::fs::read_dir(&folder).unwrap_or_else(|e| {
+            panic!(
+                "cannot read the {target} fuzz seeds in {}: {e}",
+                folder.display()
+            )
+        });
+        let before = n;
         for entry in entries {
             let path = entry.unwrap().path();
             if !path
@@ -562,6 +596,6 @@ fn fuzz_seeds_do_not_panic() {
             }
             n += 1;
         }
+        assert!(n > before, "no seed-* files in {}", folder.display());
     }
-    assert!(n > 0, "no seeds found under {}", corpus.display());
 }
