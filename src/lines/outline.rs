@@ -58,7 +58,8 @@
 //!   the rest, with one allocation per contour: fine for two-tone
 //!   illustrations (a 1024² blobby image takes a few ms), slow-ish for
 //!   noise, where every pixel may be a contour of its own (a 1024²
-//!   checkerboard has half a million).
+//!   checkerboard has half a million). Both are timed in
+//!   `benches/outline.rs`.
 
 use crate::raster::Bitmap;
 
@@ -1026,35 +1027,59 @@ mod tests {
         }
     }
 
-    #[test]
-    #[ignore = "timing; run with --release -- --ignored"]
-    fn trace_1024_blobby_is_fast() {
-        let b = blobby(1024, 1024, 48, 7);
-        let reps = 50;
-        for min_area in [0, 4] {
-            let t = std::time::Instant::now();
-            let mut n = 0;
-            for _ in 0..reps {
-                n += trace_outlines(&b, min_area).len();
+    /// The cracks between pixels of different tone (the outside is paper):
+    /// each lies on exactly one contour, with its ink on the right.
+    fn tone_cracks(b: &Bitmap) -> usize {
+        let (w, h) = (b.width() as isize, b.height() as isize);
+        let mut n = 0;
+        for y in 0..=h {
+            for x in 0..=w {
+                let here = b.get_or_paper(x, y);
+                n += usize::from(here != b.get_or_paper(x - 1, y));
+                n += usize::from(here != b.get_or_paper(x, y - 1));
             }
-            let per = t.elapsed() / reps;
-            eprintln!(
-                "1024x1024 blobby, min_area {min_area}: {} contours, {per:?}",
-                n / reps as usize
-            );
         }
+        n
     }
 
+    /// Perimeter of a crack polygon: the number of cracks it walks.
+    fn perimeter(points: &[Point]) -> usize {
+        let n = points.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                ((b[0] - a[0]).abs() + (b[1] - a[1]).abs()) as usize
+            })
+            .sum()
+    }
+
+    /// Tracing walks every crack once: the contours' perimeters add up to
+    /// the image's cracks, and no contour is walked twice, so the work and
+    /// the output are linear in the pixels even for the worst case.
     #[test]
-    #[ignore = "timing; run with --release -- --ignored"]
-    fn trace_1024_checkerboard_worst_case() {
-        let b = Bitmap::from_fn(1024, 1024, |x, y| (x + y) % 2 == 0);
-        let t = std::time::Instant::now();
-        let c = trace_outlines(&b, 0);
-        eprintln!(
-            "1024x1024 checkerboard: {} contours, {:?}",
-            c.len(),
-            t.elapsed()
-        );
+    fn every_crack_is_walked_once() {
+        for n in [2, 16, 64, 256] {
+            // Every paper pixel off the border is a hole: the most contours
+            // a two-tone image can have.
+            let b = Bitmap::from_fn(n, n, |x, y| (x + y) % 2 == 0);
+            let c = trace_cracks(&b, 0);
+            assert_eq!(c.len(), 1 + (n - 2) * (n - 2) / 2, "{n}×{n} checkerboard");
+            assert!(c[1..].iter().all(|c| c.hole && c.points.len() == 4));
+            let walked: usize = c.iter().map(|c| perimeter(&c.points)).sum();
+            assert_eq!(walked, 2 * n * n, "{n}×{n} checkerboard");
+            assert_eq!(walked, tone_cracks(&b));
+            let m = trace_outlines(&b, 0);
+            assert_eq!(m.len(), c.len());
+            let points: usize = m.iter().map(|c| c.points.len()).sum();
+            assert!(points <= walked, "{points} midpoints for {walked} cracks");
+        }
+        for seed in 0..8 {
+            let b = blobby(256, 256, 24, seed);
+            let walked: usize = trace_cracks(&b, 0)
+                .iter()
+                .map(|c| perimeter(&c.points))
+                .sum();
+            assert_eq!(walked, tone_cracks(&b), "blobby seed {seed}");
+        }
     }
 }
