@@ -242,6 +242,7 @@ proptest! {
         let size = luma.dimensions();
         let layout = centred_layout(size.0, size.1);
         let raster = Portrait::with_layout(luma, layout)
+            .expect("a centred layout fits the photo")
             .raster(&style)
             .expect("a photo of at most 64×64 has a canvas");
         prop_assert_eq!(raster.dimensions(), size);
