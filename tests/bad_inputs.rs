@@ -258,11 +258,24 @@ fn png_header_declaring_100000_by_100000() {
     let p = "huge.png: ";
     let base = [os("portrait"), os("huge.png"), os("-o"), os("out.png")];
     refused(&dir, &base, 1, p, &["100000×100000", "16384", "--max-side"]);
+    // A side of 100000 is past the flag's ceiling: a usage error.
     let mut a = base.to_vec();
     a.extend([os("--max-side"), os("100000")]);
-    refused(&dir, &a, 1, p, &["100000×100000", "--max-pixels"]);
-    a.extend([os("--max-pixels"), os("10000000000")]);
-    refused(&dir, &a, 1, p, &["100000×100000", "MiB", "--max-alloc"]);
+    refused(&dir, &a, 2, "", &["--max-side", "at most 65535"]);
+    // Within the ceilings, each limit in turn: 30000×30000 is 900
+    // megapixels, 2.5 GiB of RGB.
+    std::fs::write(dir.join("big.png"), png_header_only(30_000, 30_000)).unwrap();
+    let mut a = [os("portrait"), os("big.png"), os("-o"), os("out.png")].to_vec();
+    a.extend([os("--max-side"), os("30000")]);
+    refused(&dir, &a, 1, "big.png: ", &["30000×30000", "--max-pixels"]);
+    a.extend([os("--max-pixels"), os("900000000")]);
+    refused(
+        &dir,
+        &a,
+        1,
+        "big.png: ",
+        &["30000×30000", "MiB", "--max-alloc"],
+    );
     // The other commands that read a photo.
     for cmd in [
         vec!["regions", "huge.png", "-o", "out.png"],
