@@ -84,7 +84,10 @@ fn svg_portraits_read_back_as_line_art_draw_the_same() {
         );
         let (ab, ba) = (near(&a, &b, 2.0), near(&b, &a, 2.0));
         eprintln!("{photo} line drawing read back: {ab:.4} of A's ink within 2 px of B's, {ba:.4} the other way");
-        assert!(ab >= 0.98 && ba >= 0.995, "{photo}: {ab} {ba}");
+        // Read back, pieces shorter than the line art's least length (the
+        // tips of short background strokes, a star's points) are dropped:
+        // a few percent of A's ink, none of B's.
+        assert!(ab >= 0.97 && ba >= 0.995, "{photo}: {ab} {ba}");
         // Its strokes belong to no face window, so viewers never hide them.
         let svg = std::fs::read_to_string(dir.join("ld2.svg")).unwrap();
         let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
