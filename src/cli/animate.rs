@@ -17,7 +17,9 @@ use rayon::prelude::*;
 use linemorph::{Animation, AnimationError, AnimationOptions, MorphMode, Shade};
 
 use super::input::{load, read_input, LimitArgs, PhotoArgs};
-use super::output::{check_distinct, check_not_input, is_stdio, AtomicFile, FrameFolder, Staged};
+use super::output::{
+    check_distinct, check_not_input, format_name, is_stdio, AtomicFile, FrameFolder, Staged,
+};
 use super::progress::Progress;
 use super::style::StyleArg;
 use super::CliError;
@@ -152,22 +154,11 @@ enum Kind {
 }
 
 fn output_kind(path: &Path, format: Option<&str>) -> Result<Kind, CliError> {
-    let stdout = is_stdio(path);
-    if stdout && format.is_none() {
-        return Err(CliError::usage(
-            "-o - writes to standard output; say in which format with --format svg|svgz|json|tgs|gif|apng|html".into(),
-        ));
-    }
-    let s = path.to_string_lossy();
-    if format.is_none() && (s.ends_with('/') || path.is_dir()) {
+    let name = format_name(path, format, "svg|svgz|json|tgs|gif|apng|html")?;
+    if format.is_none() && (path.to_string_lossy().ends_with('/') || path.is_dir()) {
         return Ok(Kind::Frames);
     }
-    let ext = path.extension().and_then(|e| e.to_str());
-    match format
-        .or(ext)
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+    match name.as_deref() {
         Some("svg") => Ok(Kind::Svg),
         Some("svgz") => Ok(Kind::Svgz),
         Some("gif") => Ok(Kind::Gif),

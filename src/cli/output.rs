@@ -91,6 +91,23 @@ fn create_temp(b: &Beside) -> std::io::Result<fs::File> {
     Ok(f)
 }
 
+/// The output format asked for: `--format` if given, else the output's
+/// extension, lower-cased (`None` when there is neither). Standard output
+/// (`-`) has no extension, so it needs `--format`; the error lists `choices`.
+pub fn format_name(
+    path: &Path,
+    format: Option<&str>,
+    choices: &str,
+) -> Result<Option<String>, CliError> {
+    if format.is_none() && is_stdio(path) {
+        return Err(CliError::usage(format!(
+            "-o - writes to standard output; say in which format with --format {choices}"
+        )));
+    }
+    let ext = path.extension().and_then(|e| e.to_str());
+    Ok(format.or(ext).map(str::to_ascii_lowercase))
+}
+
 /// Whether a path is `-`: standard input as an input, standard output as
 /// an output.
 pub fn is_stdio(path: &Path) -> bool {

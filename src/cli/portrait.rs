@@ -99,13 +99,7 @@ enum Kind {
 }
 
 fn output_kind(path: &Path, format: Option<&str>) -> Result<Kind, CliError> {
-    if format.is_none() && super::output::is_stdio(path) {
-        return Err(CliError::usage(
-            "-o - writes to standard output; say in which format with --format svg|svgz|pdf|png|html".into(),
-        ));
-    }
-    let ext = path.extension().and_then(|e| e.to_str());
-    match format.or(ext).map(str::to_ascii_lowercase).as_deref() {
+    match super::output::format_name(path, format, "svg|svgz|pdf|png|html")?.as_deref() {
         Some("svg") => Ok(Kind::Svg),
         Some("svgz") => Ok(Kind::Svgz),
         Some("pdf") => Ok(Kind::Pdf),
