@@ -45,15 +45,38 @@ fn seen_ink(img: &image::RgbaImage) -> Bitmap {
     })
 }
 
-/// Fraction of pixels on which two images agree within a small tolerance.
-fn agreement(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+/// How well two drawings' ink agrees, both ways: the fraction of `a`'s
+/// ink (as [`seen_ink`] sees it) within 1.5 px of `b`'s, and of `b`'s
+/// within 1.5 px of `a`'s. A frame with no ink scores 0 against a drawing
+/// with some, however little ink the drawing has.
+fn agreement(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
     assert_eq!(a.dimensions(), b.dimensions());
-    let close = a
-        .pixels()
-        .zip(b.pixels())
-        .filter(|(p, q)| (0..3).all(|c| p.0[c].abs_diff(q.0[c]) <= 48))
+    let (ia, ib) = (seen_ink(a), seen_ink(b));
+    (near(&ia, &ib, 1.5), near(&ib, &ia, 1.5))
+}
+
+/// The fraction of `a`'s ink within `r` px of `b`'s (0 when `b` has none
+/// and `a` has some; 1 when `a` has none).
+fn near(a: &Bitmap, b: &Bitmap, r: f32) -> f64 {
+    let ink: Vec<(usize, usize)> = a.ink_pixels().collect();
+    if ink.is_empty() {
+        return 1.0;
+    }
+    let Ok(ft) = linemorph::raster::dt::feature_transform(b) else {
+        return 0.0;
+    };
+    let hit = ink
+        .iter()
+        .filter(|&&(x, y)| ft.dist2(x, y) as f32 <= r * r)
         .count();
-    close as f64 / (a.width() * a.height()) as f64
+    hit as f64 / ink.len() as f64
+}
+
+/// Both ways of [`agreement`] at least `bound`.
+fn agrees(a: &image::RgbaImage, b: &image::RgbaImage, bound: f64, what: &str) {
+    let (ab, ba) = agreement(a, b);
+    eprintln!("{what}: {ab:.4} of the frame's ink near the portrait's, {ba:.4} the other way");
+    assert!(ab >= bound && ba >= bound, "{what}: {ab:.4} / {ba:.4}");
 }
 
 /// The animated SVG at its last frame: every animated `d` and `opacity`
@@ -143,10 +166,13 @@ fn animated_svg_starts_at_a_and_ends_at_b() {
         let last = render_svg(&last_frame(&text));
         let static_a = render_svg(&std::fs::read_to_string(&sa).unwrap());
         let static_b = render_svg(&std::fs::read_to_string(&sb).unwrap());
-        let (fa, fb) = (agreement(&first, &static_a), agreement(&last, &static_b));
-        eprintln!("{style}: first frame vs A {fa:.4}, last frame vs B {fb:.4}");
-        assert!(fa >= 0.97, "{style}: first frame agrees with A on {fa:.4}");
-        assert!(fb >= 0.97, "{style}: last frame agrees with B on {fb:.4}");
+        agrees(
+            &first,
+            &static_a,
+            0.99,
+            &format!("{style}: first frame vs A"),
+        );
+        agrees(&last, &static_b, 0.99, &format!("{style}: last frame vs B"));
     }
 }
 
@@ -210,7 +236,7 @@ fn gif_and_frames_have_the_right_count_and_timing() {
         .to_rgba8();
     let pa = image::open(&sa).unwrap().to_rgba8();
     // B's strokes, collapsed onto A's ink, add a few marks of their own.
-    assert!(agreement(&f0, &pa) >= 0.97);
+    agrees(&f0, &pa, 0.99, "frame 0 vs A");
 }
 
 #[test]
@@ -546,11 +572,12 @@ fn keyframes_meet_exactly_and_every_output_has_them() {
         os("-o"),
         static_a.as_os_str(),
     ]);
-    let fa = agreement(
+    agrees(
         &first,
         &render_svg(&std::fs::read_to_string(&static_a).unwrap()),
+        0.99,
+        "a static renderer shows A",
     );
-    assert!(fa >= 0.97, "a static renderer shows A: {fa}");
 
     let html = dir.join("k.html");
     ok(&args(&html));

@@ -370,16 +370,6 @@ fn viewer_shows_more_lines_when_zoomed() {
     );
 }
 
-/// Fraction of pixels within a small tolerance.
-fn agreement(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
-    let close = a
-        .pixels()
-        .zip(b.pixels())
-        .filter(|(p, q)| (0..3).all(|c| p.0[c].abs_diff(q.0[c]) <= 64))
-        .count();
-    close as f64 / (a.width() * a.height()) as f64
-}
-
 fn animated_svg_in_the_browser_matches_the_end_frames() {
     let dir = scratch("anim");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
@@ -438,10 +428,12 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
             );
             let got = image::open(&shot).unwrap().to_rgb8();
             assert_eq!(got.dimensions(), (w, h));
-            let agree = agreement(&got, expected);
-            eprintln!("{how} at its {name}: {agree:.4} of pixels agree with our raster frame");
+            // Both ways, so an empty screenshot fails however little ink
+            // the frame has.
+            let agree = ink_agreement(&ink_of(&got), &ink_of(expected));
+            eprintln!("{how} at its {name}: {agree:.4} of the ink agrees with our raster frame, both ways");
             assert!(
-                agree >= 0.97,
+                agree >= 0.98,
                 "{how} at its {name}: only {agree:.4} agree; see {}",
                 shot.display()
             );
