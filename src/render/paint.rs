@@ -138,3 +138,105 @@ pub fn to_rgb(pixmap: &Pixmap) -> image::RgbImage {
         .collect();
     image::RgbImage::from_raw(pixmap.width(), pixmap.height(), raw).expect("3 bytes per pixel")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::drawing::{Item, Layer};
+
+    fn drawing(items: Vec<Item>) -> Drawing {
+        Drawing {
+            width: 40,
+            height: 30,
+            paper: [250, 240, 230],
+            layers: vec![Layer {
+                id: "test".into(),
+                items,
+            }],
+        }
+    }
+
+    fn item(paths: Vec<SubPath>, paint: Paint, opacity: f32) -> Item {
+        Item {
+            paths,
+            paint,
+            color: [0, 0, 0],
+            opacity,
+            window: None,
+            length: None,
+        }
+    }
+
+    fn square(x0: f32, y0: f32, x1: f32, y1: f32) -> SubPath {
+        SubPath::from_points(&[[x0, y0], [x1, y0], [x1, y1], [x0, y1]], true).unwrap()
+    }
+
+    fn luma(img: &image::RgbImage, x: u32, y: u32) -> u8 {
+        img.get_pixel(x, y).0[1]
+    }
+
+    #[test]
+    fn paper_fills_and_a_square_is_ink_exactly_where_it_is() {
+        let fill = Paint::Fill { even_odd: false };
+        let d = drawing(vec![item(vec![square(10.0, 10.0, 20.0, 20.0)], fill, 1.0)]);
+        let img = to_rgb(&render_drawing(&d, View::whole(40, 30)).unwrap());
+        assert_eq!(img.dimensions(), (40, 30));
+        assert_eq!(img.get_pixel(2, 2).0, [250, 240, 230], "paper");
+        assert_eq!(img.get_pixel(15, 15).0, [0, 0, 0], "inside");
+        // Pixel-aligned edges: no partial coverage on either side.
+        assert_eq!(luma(&img, 10, 15), 0);
+        assert_eq!(luma(&img, 9, 15), 240);
+        assert_eq!(luma(&img, 19, 15), 0);
+        assert_eq!(luma(&img, 20, 15), 240);
+    }
+
+    #[test]
+    fn even_odd_leaves_the_hole_and_opacity_mixes_with_paper() {
+        let rings = vec![square(5.0, 5.0, 35.0, 25.0), square(15.0, 10.0, 25.0, 20.0)];
+        let d = drawing(vec![item(
+            rings.clone(),
+            Paint::Fill { even_odd: true },
+            1.0,
+        )]);
+        let img = to_rgb(&render_drawing(&d, View::whole(40, 30)).unwrap());
+        assert_eq!(luma(&img, 7, 7), 0);
+        assert_eq!(luma(&img, 20, 15), 240, "the hole");
+        let half = drawing(vec![item(rings, Paint::Fill { even_odd: false }, 0.5)]);
+        let img = to_rgb(&render_drawing(&half, View::whole(40, 30)).unwrap());
+        let g = luma(&img, 20, 15) as i32;
+        assert!((g - 120).abs() <= 2, "half ink over paper 240: {g}");
+    }
+
+    #[test]
+    fn a_one_pixel_line_gets_its_coverage_and_a_zoomed_view_scales_it() {
+        // A horizontal line 1 px wide straddling two pixel rows: each row
+        // half covered, as librsvg and Chromium draw it.
+        let stroke = Paint::Stroke {
+            width: 1.0,
+            cap: LineCap::Butt,
+            join: LineJoin::Miter,
+        };
+        let line = SubPath::from_points(&[[5.0, 15.0], [35.0, 15.0]], false).unwrap();
+        let d = drawing(vec![item(vec![line], stroke, 1.0)]);
+        let img = to_rgb(&render_drawing(&d, View::whole(40, 30)).unwrap());
+        for y in [14, 15] {
+            let g = luma(&img, 20, y) as i32;
+            assert!((g - 120).abs() <= 8, "row {y}: {g}");
+        }
+        assert_eq!(luma(&img, 20, 12), 240);
+        // The region x 0..20, y 10..20 at 2×: the line is 2 px wide, at
+        // rows 9 and 10 of a 40×20 image, fully inked.
+        let view = View {
+            x: 0.0,
+            y: 10.0,
+            w: 20.0,
+            h: 10.0,
+            zoom: 2.0,
+        };
+        let img = to_rgb(&render_drawing(&d, view).unwrap());
+        assert_eq!(img.dimensions(), (40, 20));
+        assert_eq!(luma(&img, 20, 9), 0);
+        assert_eq!(luma(&img, 20, 10), 0);
+        assert_eq!(luma(&img, 20, 7), 240);
+    }
+}
