@@ -224,6 +224,19 @@ mod tests {
             assert!((g - 120).abs() <= 8, "row {y}: {g}");
         }
         assert_eq!(luma(&img, 20, 12), 240);
+        // A line half a pixel wide inside row 15 covers half of it; drawn
+        // at its size, tiny-skia's hairline would give it about a third
+        // less, so the double-size drawing is what gets this right.
+        let thin = Paint::Stroke {
+            width: 0.5,
+            cap: LineCap::Butt,
+            join: LineJoin::Miter,
+        };
+        let line = SubPath::from_points(&[[5.0, 15.25], [35.0, 15.25]], false).unwrap();
+        let d2 = drawing(vec![item(vec![line], thin, 1.0)]);
+        let img2 = to_rgb(&render_drawing(&d2, View::whole(40, 30)).unwrap());
+        let g = luma(&img2, 20, 15) as i32;
+        assert!((g - 120).abs() <= 12, "half a pixel of ink: {g}");
         // The region x 0..20, y 10..20 at 2×: the line is 2 px wide, at
         // rows 9 and 10 of a 40×20 image, fully inked.
         let view = View {
