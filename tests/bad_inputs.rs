@@ -4,6 +4,8 @@
 //! file, a pre-existing output unchanged. Then the degenerate photos that
 //! succeed, and determinism.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::ffi::{OsStr, OsString};
 use std::os::unix::ffi::{OsStrExt, OsStringExt};
@@ -771,29 +773,7 @@ fn regions_file_that_parses_is_accepted() {
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("rec.json")).unwrap()).unwrap();
     assert_eq!(rec["windows"], moved["windows"]);
-    let lines = rec["lines"].as_array().unwrap();
-    for w in moved["windows"].as_array().unwrap() {
-        assert!(
-            lines.iter().any(|l| l["window"] == w["name"]),
-            "no line in {w}"
-        );
-    }
-    for line in lines {
-        let w = moved["windows"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|w| w["name"] == line["window"])
-            .expect("a line names one of the given windows");
-        let [x, y, ww, wh] = ["x", "y", "w", "h"].map(|k| w[k].as_f64().unwrap());
-        for p in line["points"].as_array().unwrap() {
-            let (px, py) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
-            assert!(
-                px >= x && py >= y && px < x + ww && py < y + wh,
-                "({px},{py}) outside {w}"
-            );
-        }
-    }
+    common::assert_lines_inside(&rec, &common::boxes(&moved), None);
 }
 
 #[test]

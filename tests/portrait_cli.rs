@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{linemorph, ok, sample, scratch};
+use common::{assert_lines_inside, boxes, linemorph, ok, sample, scratch};
 
 use serde_json::Value;
 
@@ -228,28 +228,12 @@ fn regions_round_trip_through_json() {
         &dir,
     );
     assert_eq!(rec["windows"], moved["windows"]);
-    assert_lines_inside(&rec, &boxes(&moved), freckle_box);
+    assert_lines_inside(&rec, &boxes(&moved), Some(freckle_box));
 }
 
 /// How far down `regions_round_trip_through_json` moves the detected
 /// layout, in pixels.
 const REGIONS_SHIFT: u64 = 250;
-
-/// The face box and the windows of a regions or record JSON, by name, as
-/// `[x, y, w, h]`.
-fn boxes(v: &Value) -> Vec<(String, [f64; 4])> {
-    let rect = |r: &Value| ["x", "y", "w", "h"].map(|k| r[k].as_f64().unwrap());
-    let mut out: Vec<(String, [f64; 4])> = v["windows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| (w["name"].as_str().unwrap().to_owned(), rect(w)))
-        .collect();
-    if !v["face"].is_null() {
-        out.push(("face".to_owned(), rect(&v["face"])));
-    }
-    out
-}
 
 /// `r` grown by `f` of its size on every side.
 fn grown([x, y, w, h]: [f64; 4], f: f64) -> [f64; 4] {
@@ -263,50 +247,6 @@ fn grown([x, y, w, h]: [f64; 4], f: f64) -> [f64; 4] {
 
 fn disjoint(a: [f64; 4], b: [f64; 4]) -> bool {
     a[0] + a[2] <= b[0] || b[0] + b[2] <= a[0] || a[1] + a[3] <= b[1] || b[1] + b[3] <= a[1]
-}
-
-/// A record has lines in every window, every point of a line lies inside the window of
-/// `windows` it names, and every dot inside its window too or, for a
-/// freckle (a dot with a radius), inside `freckles`.
-fn assert_lines_inside(rec: &Value, windows: &[(String, [f64; 4])], freckles: [f64; 4]) {
-    let window = |name: &Value| {
-        let name = name.as_str().unwrap();
-        windows
-            .iter()
-            .find(|(n, _)| n == name)
-            .unwrap_or_else(|| panic!("no window {name}"))
-            .1
-    };
-    let inside =
-        |[x, y, w, h]: [f64; 4], px: f64, py: f64| px >= x && py >= y && px < x + w && py < y + h;
-    let lines = rec["lines"].as_array().unwrap();
-    for w in rec["windows"].as_array().unwrap() {
-        assert!(
-            lines.iter().any(|l| l["window"] == w["name"]),
-            "no line in {w}"
-        );
-    }
-    for line in lines {
-        let r = window(&line["window"]);
-        for p in line["points"].as_array().unwrap() {
-            let (px, py) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
-            assert!(
-                inside(r, px, py),
-                "({px},{py}) outside {} {r:?}",
-                line["window"]
-            );
-        }
-    }
-    for dot in rec["dots"].as_array().into_iter().flatten() {
-        let r = window(&dot["window"]);
-        let (px, py) = (dot["x"].as_f64().unwrap(), dot["y"].as_f64().unwrap());
-        let freckle = dot["r"].as_f64().is_some_and(|r| r > 0.0);
-        assert!(
-            inside(r, px, py) || (freckle && inside(freckles, px, py)),
-            "dot {dot} outside {} {r:?}",
-            dot["window"]
-        );
-    }
 }
 
 #[test]

@@ -252,13 +252,10 @@ pub struct LodArgs {
 pub const MAX_PIXELS_CEILING: u64 = 1_000_000_000;
 
 /// A limit flag's value: a whole number from 1 to `max`.
-fn parse_limit<T>(s: &str, max: u64) -> Result<T, String>
-where
-    T: std::str::FromStr + PartialOrd + From<u8>,
-{
-    let v: T = parse_positive(s)?;
-    match s.trim().parse::<u64>() {
-        Ok(n) if n <= max => Ok(v),
+fn parse_limit<T: TryFrom<u64>>(s: &str, max: u64) -> Result<T, String> {
+    let v: u64 = parse_positive(s)?;
+    match T::try_from(v) {
+        Ok(t) if v <= max => Ok(t),
         _ => Err(format!("must be at most {max}")),
     }
 }

@@ -200,9 +200,10 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let used = linemorph::portrait::window_enlargement(&photo.layout, opts.enlarge);
     if used < opts.enlarge {
         eprintln!(
-            "linemorph: {}: --enlarge {} is lowered to {used:.2} for windows this large (an enlarged window has at most 2048×2048 pixels)",
+            "linemorph: {}: --enlarge {} is lowered to {used:.2} for windows this large (an enlarged window has at most {} pixels)",
             a.photo.photo.display(),
-            opts.enlarge
+            opts.enlarge,
+            linemorph::portrait::MAX_WINDOW_PIXELS
         );
     }
     let (w, h) = photo.rgb.dimensions();

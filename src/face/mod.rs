@@ -203,19 +203,11 @@ impl Layout {
     }
 
     /// This layout for a `width × height` photo with its face box and
-    /// windows clipped to it (an empty one becomes a 1×1 box at the nearest
-    /// corner), so that reading the photo through it stays in bounds.
+    /// windows clipped to it (as [`Rect::expanded`] clips: at least a pixel,
+    /// at the nearest edge), so that reading the photo through it stays in
+    /// bounds.
     pub fn clipped(&self, width: u32, height: u32) -> Layout {
-        let clip = |r: Rect| {
-            let x = r.x.min(width.saturating_sub(1));
-            let y = r.y.min(height.saturating_sub(1));
-            Rect {
-                x,
-                y,
-                w: r.w.min(width - x.min(width)).max(1),
-                h: r.h.min(height - y.min(height)).max(1),
-            }
-        };
+        let clip = |r: Rect| r.expanded(0.0, width, height);
         Layout {
             width,
             height,
