@@ -31,6 +31,7 @@ use crate::morph::{
 };
 use crate::portrait::{fit_params, Portrait};
 use crate::raster::dt::Metric;
+use crate::raster::luma::luma_of;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
@@ -288,40 +289,38 @@ fn rgb(c: crate::style::Color) -> [u8; 3] {
     [c.r, c.g, c.b]
 }
 
-/// BT.601 luma of an sRGB triple, 0..=255 scaled by 1000.
-#[inline]
-fn luma1000(r: u8, g: u8, b: u8) -> i32 {
-    299 * r as i32 + 587 * g as i32 + 114 * b as i32
-}
-
 /// Maps a canvas's pixels to palette levels `0..LEVELS` by how far their
 /// luma lies from the paper's towards the ink's, through a table on the
 /// 8-bit luma (a division per pixel would cost more than the rest).
 struct LevelMap {
+    /// The paper's luma.
     paper: i32,
+    /// Paper minus ink luma (negative for light ink on dark paper), never 0.
     span: i32,
     table: [u8; 256],
 }
 
-/// BT.601 luma of an sRGB triple in 8 bits, as the table indexes it.
+/// The 8-bit luma of an RGBA canvas pixel.
 #[inline]
-fn luma8(p: &[u8]) -> usize {
-    ((77 * p[0] as u32 + 150 * p[1] as u32 + 29 * p[2] as u32 + 128) >> 8) as usize
+fn pixel_luma(p: &[u8]) -> i32 {
+    luma_of(p[0], p[1], p[2]) as i32
 }
 
 impl LevelMap {
     fn new(paper: [u8; 3], ink: [u8; 3]) -> Self {
-        let (p, i) = (
-            luma1000(paper[0], paper[1], paper[2]),
-            luma1000(ink[0], ink[1], ink[2]),
-        );
-        let span = if (p - i).abs() < 1000 { 1000 } else { p - i };
+        let p = luma_of(paper[0], paper[1], paper[2]) as i32;
+        let i = luma_of(ink[0], ink[1], ink[2]) as i32;
+        // Ink as light as the paper still gets levels: one grey level apart.
+        let span = if p == i { 1 } else { p - i };
         let top = (LEVELS - 1) as i32;
         let mut table = [0u8; 256];
         for (l, v) in table.iter_mut().enumerate() {
-            // round(top · (paper − l) / span), clamped to 0..=top.
-            let d = (p - 1000 * l as i32) * top;
-            *v = ((2 * d + span).div_euclid(2 * span)).clamp(0, top) as u8;
+            // round(top · (paper − l) / span), clamped to 0..=top; the
+            // signs are moved to the numerator so the rounding divides by a
+            // positive number.
+            let d = (p - l as i32) * top * span.signum();
+            let s = span.abs();
+            *v = ((2 * d + s).div_euclid(2 * s)).clamp(0, top) as u8;
         }
         LevelMap {
             paper: p,
@@ -334,7 +333,12 @@ impl LevelMap {
     /// into `out`, reused.
     fn levels(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
         out.clear();
-        out.extend(pixmap.data().chunks_exact(4).map(|p| self.table[luma8(p)]));
+        out.extend(
+            pixmap
+                .data()
+                .chunks_exact(4)
+                .map(|p| self.table[pixel_luma(p) as usize]),
+        );
     }
 
     /// The ink set of a canvas: pixels at least half-way to the ink.
@@ -343,7 +347,7 @@ impl LevelMap {
         let d = pixmap.data();
         Bitmap::from_fn(w, h, |x, y| {
             let p = &d[4 * (y * w + x)..];
-            2 * (self.paper - luma1000(p[0], p[1], p[2])) >= self.span
+            2 * (self.paper - pixel_luma(p)) * self.span.signum() >= self.span.abs()
         })
     }
 }
@@ -973,6 +977,34 @@ impl Animation {
 mod tests {
     use super::*;
     use crate::lines::fit::fit;
+
+    #[test]
+    fn level_map_runs_from_paper_to_ink_either_way_round() {
+        let px = |l: u8| {
+            Pixmap::from_vec(
+                vec![l, l, l, 255],
+                tiny_skia::IntSize::from_wh(1, 1).unwrap(),
+            )
+            .unwrap()
+        };
+        let top = LEVELS as u8 - 1;
+        let mut out = Vec::new();
+        // Black ink on white paper, and white ink on black paper: the paper
+        // is level 0 and the ink the top level, and only the ink is ink.
+        for (paper, ink) in [(255u8, 0u8), (0, 255)] {
+            let lm = LevelMap::new([paper; 3], [ink; 3]);
+            lm.levels(&px(paper), &mut out);
+            assert_eq!(out, [0]);
+            lm.levels(&px(ink), &mut out);
+            assert_eq!(out, [top]);
+            assert!(!lm.ink(&px(paper)).get(0, 0));
+            assert!(lm.ink(&px(ink)).get(0, 0));
+        }
+        // Ink the colour of the paper: no division by zero, paper is level 0.
+        let lm = LevelMap::new([128; 3], [128; 3]);
+        lm.levels(&px(128), &mut out);
+        assert_eq!(out, [0]);
+    }
 
     /// A scene of one horizontal line at height `y`.
     fn line_at(y: f32) -> Scene {

@@ -492,9 +492,7 @@ fn write_animation(
                     Ok(())
                 },
             )?;
-            // A folder cannot be staged like a file: the frames go into
-            // place first, then the correspondences.
-            folder.commit()?;
+            staged.add_folder(folder);
         }
     }
     progress.finish();

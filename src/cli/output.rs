@@ -239,7 +239,8 @@ impl Drop for AtomicFile {
 
 /// Several outputs of one command, written as one: each is written whole to
 /// its temporary beside its target, and only when every one is complete and
-/// flushed to disk are they renamed into place, one after the other. A
+/// flushed to disk are they renamed into place, one after the other (a
+/// folder of frames first, see [`add_folder`](Staged::add_folder)). A
 /// failure while writing any of them (a full disk, a bad folder) leaves
 /// every target as it was; only a rename failing after an earlier one
 /// succeeded (in practice, never: the folders were written to a moment
@@ -247,6 +248,8 @@ impl Drop for AtomicFile {
 #[derive(Default)]
 pub struct Staged {
     files: Vec<AtomicFile>,
+    /// A folder of frames, moved into place after every file is on disk.
+    folder: Option<FrameFolder>,
     /// What goes to standard output (`-`), written after the files.
     stdout: Option<Vec<u8>>,
 }
@@ -288,13 +291,23 @@ impl Staged {
         self.files.push(f);
     }
 
-    /// Flushes every file to disk, then renames each into place.
+    /// Takes a folder of frames, written whole: it goes into place with the
+    /// files.
+    pub fn add_folder(&mut self, folder: FrameFolder) {
+        self.folder = Some(folder);
+    }
+
+    /// Flushes every file to disk, then moves the frame folder and renames
+    /// each file into place.
     pub fn commit(mut self) -> Result<(), CliError> {
         for f in &mut self.files {
             let target = f.target.clone();
             f.file()
                 .sync_all()
                 .map_err(|e| CliError::io(&target, format!("cannot write: {e}")))?;
+        }
+        if let Some(folder) = self.folder.take() {
+            folder.commit()?;
         }
         for f in self.files.drain(..) {
             f.commit()?;
@@ -492,6 +505,29 @@ mod tests {
             .collect();
         assert_eq!(names, ["a.gif"]);
         assert_eq!(fs::read(&target).unwrap(), b"before");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn staged_frames_and_file_go_into_place_together_or_not_at_all() {
+        let dir = std::env::temp_dir().join(format!("linemorph-staged-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let (json, frames) = (dir.join("c.json"), dir.join("frames"));
+        let stage = || {
+            let mut staged = Staged::default();
+            staged.add(&json, b"[]").unwrap();
+            let folder = FrameFolder::create(&frames).unwrap();
+            folder.write("frame_0.png", b"x").unwrap();
+            staged.add_folder(folder);
+            staged
+        };
+        // Dropped before the commit (a later step failed): neither is there.
+        drop(stage());
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 0);
+        stage().commit().unwrap();
+        assert_eq!(fs::read(&json).unwrap(), b"[]");
+        assert_eq!(fs::read(frames.join("frame_0.png")).unwrap(), b"x");
         fs::remove_dir_all(&dir).unwrap();
     }
 }

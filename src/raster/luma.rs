@@ -8,15 +8,22 @@ use image::{GrayImage, RgbImage};
 /// the result equals `cv2.cvtColor(.., COLOR_RGB2GRAY)` bit for bit; that is
 /// what makes our Otsu thresholds comparable with OpenCV's. Cost: one pass.
 pub fn luma(rgb: &RgbImage) -> GrayImage {
-    const WR: u32 = 4899; // round(0.299 * 16384)
-    const WG: u32 = 9617; // round(0.587 * 16384)
-    const WB: u32 = 1868; // round(0.114 * 16384)
     let raw = rgb
         .as_raw()
         .chunks_exact(3)
-        .map(|p| ((p[0] as u32 * WR + p[1] as u32 * WG + p[2] as u32 * WB + (1 << 13)) >> 14) as u8)
+        .map(|p| luma_of(p[0], p[1], p[2]))
         .collect();
     GrayImage::from_raw(rgb.width(), rgb.height(), raw).expect("one luma byte per RGB pixel")
+}
+
+/// The 8-bit BT.601 luma of one sRGB pixel, as [`luma`] computes it. Cost:
+/// three multiplies.
+#[inline]
+pub fn luma_of(r: u8, g: u8, b: u8) -> u8 {
+    const WR: u32 = 4899; // round(0.299 * 16384)
+    const WG: u32 = 9617; // round(0.587 * 16384)
+    const WB: u32 = 1868; // round(0.114 * 16384)
+    ((r as u32 * WR + g as u32 * WG + b as u32 * WB + (1 << 13)) >> 14) as u8
 }
 
 #[cfg(test)]
