@@ -33,13 +33,12 @@ use crate::portrait::{fit_params, Portrait};
 use crate::raster::dt::Metric;
 use crate::raster::luma::luma_of;
 use crate::raster::{Bitmap, GrayF};
+use crate::render::coverage::{render_frame, Coverage};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
 use crate::render::lottie::{lottie_json, tgs, LottieTiming, TgsError};
-use crate::render::paint::render_into;
 use crate::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
 use crate::render::styling::style_scene;
-use crate::render::View;
 use crate::scene::Scene;
 use crate::stroke_morph::{lerp_scene, morph_scenes, Counts, RegionMotion, ScenePair};
 use crate::style::{BaseMode, Style};
@@ -355,6 +354,7 @@ impl LevelMap {
 /// A reusable canvas and the scratch of a pixel-mode frame.
 struct Canvas {
     pixmap: Pixmap,
+    cov: Coverage,
     grey: GrayF,
     bits: Bitmap,
 }
@@ -363,6 +363,7 @@ impl Canvas {
     fn new(w: u32, h: u32) -> Result<Canvas, AnimationError> {
         Ok(Canvas {
             pixmap: Pixmap::new(w, h).ok_or(AnimationError::Canvas(w, h))?,
+            cov: Coverage::new(w as usize, h as usize),
             grey: GrayF::new(0, 0),
             bits: Bitmap::new(0, 0),
         })
@@ -464,11 +465,10 @@ impl Animation {
             given_ink
         } else if pixel_mode || opts.pixel_pairs {
             let mut canvas = Canvas::new(width, height)?;
-            let view = View::whole(width, height);
             Some(
                 keys.iter()
                     .map(|s| {
-                        render_into(&style_scene(s, style), view, &mut canvas.pixmap);
+                        render_frame(&style_scene(s, style), &mut canvas.pixmap, &mut canvas.cov);
                         levels.ink(&canvas.pixmap)
                     })
                     .collect(),
@@ -655,11 +655,7 @@ impl Animation {
                 } else {
                     self.frame_drawing(leg, t)
                 };
-                render_into(
-                    &drawing,
-                    View::whole(self.width, self.height),
-                    &mut canvas.pixmap,
-                )
+                render_frame(&drawing, &mut canvas.pixmap, &mut canvas.cov)
             }
         }
     }
@@ -1052,7 +1048,7 @@ mod tests {
         let lm = LevelMap::new(anim.paper, anim.ink);
         let key = |s: &Scene| {
             let mut c = Canvas::new(60, 40).unwrap();
-            render_into(&style_scene(s, &style), View::whole(60, 40), &mut c.pixmap);
+            render_frame(&style_scene(s, &style), &mut c.pixmap, &mut c.cov);
             lm.ink(&c.pixmap)
         };
         let frame = |a: &Animation, i| {

@@ -1,0 +1,555 @@
+//! A drawing as pixels by exact-area accumulation, for animation frames.
+//!
+//! tiny-skia anti-aliases each path by supersampling four sub-scanlines
+//! and sets up its blending pipeline for every path; a morph frame holds
+//! thousands of strokes a few pixels wide, so that is most of the cost of a
+//! GIF. Here every edge adds, to each pixel cell it crosses, the signed
+//! area it leaves to its right; a running sum along each row then gives
+//! every pixel its winding coverage, exactly (the method of LibArt and of
+//! FreeType's grey rasterizer, also font-rs's). One pass per run of
+//! identically painted items, instead of one rasterizer set-up per item.
+//!
+//! Within a run, coverage is the winding number clamped to 1, so strokes
+//! that overlap come out as their union, as one SVG path of them would. Even-odd fills, which accumulation cannot resolve, are handed to
+//! tiny-skia in their place in the drawing order.
+
+use tiny_skia::{FillRule, Paint as SkPaint, PathBuilder, Pixmap, Stroke, Transform};
+
+use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
+use crate::lines::bezier::Point;
+
+/// How far a flattened curve may stray from the curve, pixels: chords cut
+/// inside a curve, and on a line two pixels wide a tenth of a pixel would
+/// be a tenth of its ink.
+const TOLERANCE: f32 = 0.02;
+
+/// Coverage below this is left as paper (a 512th: no 8-bit channel moves).
+const EPSILON: f32 = 1.0 / 512.0;
+
+/// The signed-area accumulator of one canvas, reused from frame to frame.
+/// Memory: 4 bytes per pixel.
+pub struct Coverage {
+    w: usize,
+    h: usize,
+    acc: Vec<f32>,
+    /// The rows touched since the last resolve, `lo..hi`.
+    rows: (usize, usize),
+    /// The columns touched since the last resolve, `lo..hi`: past the
+    /// last, a row's running sum is its closed outlines' total, zero.
+    cols: (usize, usize),
+}
+
+impl Coverage {
+    /// An empty accumulator for a `w × h` canvas.
+    pub fn new(w: usize, h: usize) -> Coverage {
+        Coverage {
+            w,
+            h,
+            acc: vec![0.0; w * h],
+            rows: (h, 0),
+            cols: (w, 0),
+        }
+    }
+
+    /// Adds the edge from `a` to `b` (pixels; any part outside the canvas
+    /// is clipped, keeping its effect on the pixels to its right). Cost:
+    /// O(rows + columns it crosses).
+    pub fn line(&mut self, a: Point, b: Point) {
+        // One test for all four: a sum with a NaN or an infinity is not
+        // finite (and finite coordinates this large draw nothing anyway).
+        if !(a[0] + a[1] + b[0] + b[1]).is_finite() {
+            return;
+        }
+        // Walk downwards; an upward edge winds the other way.
+        let (dir, p, q) = if a[1] < b[1] {
+            (1.0, a, b)
+        } else if a[1] > b[1] {
+            (-1.0, b, a)
+        } else {
+            return;
+        };
+        let top = p[1].max(0.0);
+        let bottom = q[1].min(self.h as f32);
+        if top >= bottom {
+            return;
+        }
+        let dxdy = (q[0] - p[0]) / (q[1] - p[1]);
+        let x_at = |y: f32| p[0] + (y - p[1]) * dxdy;
+        // Through i32: a saturating cast to usize costs several times more,
+        // and both values lie in 0..=h here.
+        let first = top as i32 as usize;
+        let last = ((bottom as i32 as usize) + 1).min(self.h);
+        self.rows = (self.rows.0.min(first), self.rows.1.max(last));
+        let mut y0 = top;
+        let mut x0 = x_at(top);
+        for row in first..last {
+            let y1 = ((row + 1) as f32).min(bottom);
+            if y1 <= y0 {
+                break;
+            }
+            let x1 = if y1 == bottom {
+                x_at(bottom)
+            } else {
+                x0 + (y1 - y0) * dxdy
+            };
+            self.row_piece(row, x0, x1, dir * (y1 - y0));
+            (x0, y0) = (x1, y1);
+        }
+    }
+
+    /// The part of an edge within one row, from `xa` to `xb`, of signed
+    /// height `d`: shared among the columns it crosses in proportion to
+    /// its run through each (it is straight).
+    #[inline]
+    fn row_piece(&mut self, row: usize, xa: f32, xb: f32, d: f32) {
+        let (l, r) = if xa < xb { (xa, xb) } else { (xb, xa) };
+        let first = floor(l);
+        if r <= first + 1.0 {
+            self.cell(row, first, 0.5 * (l + r), d);
+            return;
+        }
+        let per_px = d / (r - l);
+        let mut x = l;
+        let mut c = first;
+        // Columns left of the canvas all land on column 0: merge them.
+        if c < 0.0 {
+            let end = r.min(0.0);
+            self.cell(row, -1.0, 0.0, per_px * (end - l));
+            x = end;
+            c = 0.0;
+        }
+        while x < r {
+            if c >= self.w as f32 {
+                // The rest is right of the canvas: it covers nothing, but
+                // the sum past the touched columns is no longer zero.
+                self.cols.1 = self.w;
+                break;
+            }
+            let end = (c + 1.0).min(r);
+            self.cell(row, c, 0.5 * (x + end), per_px * (end - x));
+            x = end;
+            c += 1.0;
+        }
+    }
+
+    /// A piece of edge inside column `c` at mean x `xm`, of signed height
+    /// `d`: the cell gets the area right of the piece, the next cell the
+    /// rest, so the running sum holds `d` from there on.
+    #[inline]
+    fn cell(&mut self, row: usize, c: f32, xm: f32, d: f32) {
+        let base = row * self.w;
+        if c < 0.0 {
+            self.acc[base] += d;
+            self.cols.0 = 0;
+            self.cols.1 = self.cols.1.max(1);
+            return;
+        }
+        let ci = c as i32 as usize;
+        if ci >= self.w {
+            self.cols.1 = self.w;
+            return;
+        }
+        self.cols = (self.cols.0.min(ci), self.cols.1.max((ci + 2).min(self.w)));
+        let f = (xm - c).clamp(0.0, 1.0);
+        self.acc[base + ci] += d * (1.0 - f);
+        if ci + 1 < self.w {
+            self.acc[base + ci + 1] += d * f;
+        }
+    }
+
+    /// Adds a cubic Bézier from `a`, flattened within [`TOLERANCE`].
+    fn cubic(&mut self, a: Point, c1: Point, c2: Point, b: Point) {
+        // A polyline of n pieces strays at most 3/4 · max |second
+        // difference| / n² from the cubic.
+        let dd = |p: Point, q: Point, r: Point| {
+            (p[0] - 2.0 * q[0] + r[0]).hypot(p[1] - 2.0 * q[1] + r[1])
+        };
+        let m = dd(a, c1, c2).max(dd(c1, c2, b));
+        let n = ((0.75 * m / TOLERANCE).sqrt().ceil() as usize).clamp(1, 256);
+        let mut prev = a;
+        for i in 1..=n {
+            let t = i as f32 / n as f32;
+            let u = 1.0 - t;
+            let (w0, w1, w2, w3) = (u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t);
+            let p = [
+                w0 * a[0] + w1 * c1[0] + w2 * c2[0] + w3 * b[0],
+                w0 * a[1] + w1 * c1[1] + w2 * c2[1] + w3 * b[1],
+            ];
+            self.line(prev, p);
+            prev = p;
+        }
+    }
+
+    /// Adds a sub-path as a filled outline (an open one is closed by a
+    /// straight line, as a fill closes it).
+    pub fn sub_path(&mut self, sp: &SubPath) {
+        let mut at = sp.start;
+        for seg in &sp.segs {
+            match *seg {
+                Seg::Line(p) => {
+                    self.line(at, p);
+                    at = p;
+                }
+                Seg::Cubic(c1, c2, p) => {
+                    self.cubic(at, c1, c2, p);
+                    at = p;
+                }
+            }
+        }
+        self.line(at, sp.start);
+    }
+
+    /// Adds a tiny-skia path (a stroke's outline) as filled.
+    fn sk_path(&mut self, path: &tiny_skia::Path) {
+        use tiny_skia::PathSegment as S;
+        let pt = |p: tiny_skia::Point| [p.x, p.y];
+        let (mut start, mut at) = ([0.0; 2], [0.0; 2]);
+        for seg in path.segments() {
+            match seg {
+                S::MoveTo(p) => {
+                    self.line(at, start);
+                    start = pt(p);
+                    at = start;
+                }
+                S::LineTo(p) => {
+                    self.line(at, pt(p));
+                    at = pt(p);
+                }
+                S::QuadTo(c, p) => {
+                    // The quadratic as the cubic it is.
+                    let (c, p) = (pt(c), pt(p));
+                    let c1 = [
+                        at[0] + 2.0 / 3.0 * (c[0] - at[0]),
+                        at[1] + 2.0 / 3.0 * (c[1] - at[1]),
+                    ];
+                    let c2 = [
+                        p[0] + 2.0 / 3.0 * (c[0] - p[0]),
+                        p[1] + 2.0 / 3.0 * (c[1] - p[1]),
+                    ];
+                    self.cubic(at, c1, c2, p);
+                    at = p;
+                }
+                S::CubicTo(c1, c2, p) => {
+                    self.cubic(at, pt(c1), pt(c2), pt(p));
+                    at = pt(p);
+                }
+                S::Close => {
+                    self.line(at, start);
+                    at = start;
+                }
+            }
+        }
+        self.line(at, start);
+    }
+
+    /// Calls `f(pixel index, coverage)` for every pixel with coverage
+    /// (`0..=1`, the winding number's size clamped to 1) and clears the
+    /// accumulator. Cost: O(the box of pixels touched).
+    pub fn resolve(&mut self, mut f: impl FnMut(usize, f32)) {
+        let (lo, hi) = self.rows;
+        let (left, right) = self.cols;
+        for row in lo..hi.min(self.h) {
+            let start = row * self.w + left;
+            let cells = &mut self.acc[start..row * self.w + right.max(left)];
+            let mut sum = 0.0f32;
+            for (x, a) in cells.iter_mut().enumerate() {
+                sum += *a;
+                *a = 0.0;
+                let c = sum.abs().min(1.0);
+                if c > EPSILON {
+                    f(start + x, c);
+                }
+            }
+        }
+        self.rows = (self.h, 0);
+        self.cols = (self.w, 0);
+    }
+}
+
+/// Renders a drawing at its size (photo pixels, no view) into `pixmap`
+/// (opaque RGBA, the drawing's size), with `cov` as scratch (its size).
+/// Runs of items painted alike (colour, opacity, paint) are composited as one; even-odd
+/// fills go to tiny-skia. Cost: O(path length + width × rows each run
+/// spans).
+pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) {
+    let [r, g, b] = drawing.paper;
+    pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+    let items: Vec<&Item> = drawing.layers.iter().flat_map(|l| &l.items).collect();
+    let mut i = 0;
+    while i < items.len() {
+        let first = items[i];
+        if let Paint::Fill { even_odd: true } = first.paint {
+            fill_even_odd(first, pixmap);
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j < items.len() && (j == i || runs_with(first, items[j])) {
+            add_item(items[j], cov);
+            j += 1;
+        }
+        composite(cov, pixmap, first.color, first.opacity.clamp(0.0, 1.0));
+        i = j;
+    }
+}
+
+/// Whether `b` joins a run that `a` started: the same colour, opacity and
+/// paint, and not even-odd. A run is composited once, as an SVG group with
+/// an opacity is: right for a cross-faded part of a morph, whose strokes
+/// fade together; where two strokes translucent in themselves overlap, an
+/// SVG viewer draws that spot darker than this does.
+fn runs_with(a: &Item, b: &Item) -> bool {
+    a.opacity == b.opacity
+        && a.color == b.color
+        && a.paint == b.paint
+        && !matches!(b.paint, Paint::Fill { even_odd: true })
+}
+
+fn add_item(item: &Item, cov: &mut Coverage) {
+    match item.paint {
+        Paint::Fill { .. } => item.paths.iter().for_each(|sp| cov.sub_path(sp)),
+        Paint::Stroke { width, cap, join } => {
+            let Some(path) = sk_path(&item.paths) else {
+                return;
+            };
+            let stroke = Stroke {
+                width,
+                line_cap: match cap {
+                    LineCap::Butt => tiny_skia::LineCap::Butt,
+                    LineCap::Round => tiny_skia::LineCap::Round,
+                    LineCap::Square => tiny_skia::LineCap::Square,
+                },
+                line_join: match join {
+                    LineJoin::Miter => tiny_skia::LineJoin::Miter,
+                    LineJoin::Round => tiny_skia::LineJoin::Round,
+                    LineJoin::Bevel => tiny_skia::LineJoin::Bevel,
+                },
+                ..Stroke::default()
+            };
+            if let Some(outline) = path.stroke(&stroke, 1.0) {
+                cov.sk_path(&outline);
+            }
+        }
+    }
+}
+
+fn sk_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
+    let mut pb = PathBuilder::new();
+    for sp in paths {
+        pb.move_to(sp.start[0], sp.start[1]);
+        for seg in &sp.segs {
+            match *seg {
+                Seg::Line(p) => pb.line_to(p[0], p[1]),
+                Seg::Cubic(a, b, c) => pb.cubic_to(a[0], a[1], b[0], b[1], c[0], c[1]),
+            }
+        }
+        if sp.closed {
+            pb.close();
+        }
+    }
+    pb.finish()
+}
+
+/// Paints `color` at `opacity` over the pixmap by the accumulated
+/// coverage, and clears it.
+fn composite(cov: &mut Coverage, pixmap: &mut Pixmap, color: [u8; 3], opacity: f32) {
+    let data = pixmap.data_mut();
+    let ink = color.map(|c| c as f32);
+    cov.resolve(|i, c| {
+        let a = c * opacity;
+        let px = &mut data[4 * i..4 * i + 3];
+        for (v, &k) in px.iter_mut().zip(&ink) {
+            let f = *v as f32;
+            *v = (f + (k - f) * a + 0.5) as u8;
+        }
+    });
+}
+
+fn fill_even_odd(item: &Item, pixmap: &mut Pixmap) {
+    let Some(path) = sk_path(&item.paths) else {
+        return;
+    };
+    let mut paint = SkPaint::default();
+    let [r, g, b] = item.color;
+    paint.set_color_rgba8(
+        r,
+        g,
+        b,
+        (item.opacity.clamp(0.0, 1.0) * 255.0).round() as u8,
+    );
+    paint.anti_alias = true;
+    pixmap.fill_path(
+        &path,
+        &paint,
+        FillRule::EvenOdd,
+        Transform::identity(),
+        None,
+    );
+}
+
+/// `x.floor()` without the library call it compiles to on a baseline
+/// x86-64 (no SSE4.1 rounding instruction), for the coordinates a canvas
+/// holds.
+#[inline]
+fn floor(x: f32) -> f32 {
+    if x.abs() >= 8_388_608.0 {
+        return x;
+    }
+    let t = x as i32 as f32;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The coverage of every pixel after adding `paths` as fills.
+    fn coverage(w: usize, h: usize, paths: &[SubPath]) -> Vec<f32> {
+        let mut cov = Coverage::new(w, h);
+        paths.iter().for_each(|p| cov.sub_path(p));
+        let mut out = vec![0.0; w * h];
+        cov.resolve(|i, c| out[i] = c);
+        out
+    }
+
+    fn rect(x0: f32, y0: f32, x1: f32, y1: f32) -> SubPath {
+        SubPath::from_points(&[[x0, y0], [x1, y0], [x1, y1], [x0, y1]], true).unwrap()
+    }
+
+    #[test]
+    fn a_pixel_aligned_square_covers_its_pixels_exactly() {
+        let c = coverage(6, 5, &[rect(1.0, 1.0, 4.0, 3.0)]);
+        for y in 0..5 {
+            for x in 0..6 {
+                let inside = (1..4).contains(&x) && (1..3).contains(&y);
+                assert_eq!(c[y * 6 + x], if inside { 1.0 } else { 0.0 }, "{x},{y}");
+            }
+        }
+    }
+
+    #[test]
+    fn coverage_is_the_area_inside_each_pixel() {
+        // A square offset by a quarter pixel, and a right triangle whose
+        // hypotenuse halves one pixel.
+        let c = coverage(4, 4, &[rect(1.25, 1.0, 2.25, 2.0)]);
+        assert!((c[4 + 1] - 0.75).abs() < 1e-5 && (c[4 + 2] - 0.25).abs() < 1e-5);
+        let tri = SubPath::from_points(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], true).unwrap();
+        let c = coverage(4, 4, &[tri]);
+        assert!((c[4 + 1] - 0.5).abs() < 1e-5, "{}", c[5]);
+        // The total is the polygon's area, whichever way round it runs.
+        let poly: [Point; 3] = [[0.3, 0.2], [3.7, 0.9], [2.1, 3.6]];
+        let area = 0.5
+            * ((poly[1][0] - poly[0][0]) * (poly[2][1] - poly[0][1])
+                - (poly[2][0] - poly[0][0]) * (poly[1][1] - poly[0][1]))
+                .abs();
+        for order in [poly, [poly[2], poly[1], poly[0]]] {
+            let c = coverage(4, 4, &[SubPath::from_points(&order, true).unwrap()]);
+            assert!((c.iter().sum::<f32>() - area).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn overlapping_fills_are_their_union_and_outside_parts_are_clipped() {
+        let c = coverage(4, 4, &[rect(0.0, 0.0, 3.0, 3.0), rect(1.0, 1.0, 4.0, 4.0)]);
+        assert_eq!(c[5], 1.0);
+        assert_eq!(c.iter().sum::<f32>(), 14.0);
+        // A square mostly off the canvas on every side covers all of it.
+        let c = coverage(3, 2, &[rect(-10.0, -7.0, 20.0, 9.0)]);
+        assert!(c.iter().all(|&v| v == 1.0), "{c:?}");
+        // One off the left edge still covers the pixels to its right.
+        let c = coverage(3, 1, &[rect(-5.0, 0.0, 1.5, 1.0)]);
+        assert_eq!(c, [1.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn a_circle_of_cubics_has_the_area_of_the_circle() {
+        const K: f32 = 0.552_284_8 * 5.0;
+        let (cx, cy) = (8.0, 8.0);
+        let circle = SubPath {
+            start: [cx + 5.0, cy],
+            segs: vec![
+                Seg::Cubic([cx + 5.0, cy + K], [cx + K, cy + 5.0], [cx, cy + 5.0]),
+                Seg::Cubic([cx - K, cy + 5.0], [cx - 5.0, cy + K], [cx - 5.0, cy]),
+                Seg::Cubic([cx - 5.0, cy - K], [cx - K, cy - 5.0], [cx, cy - 5.0]),
+                Seg::Cubic([cx + K, cy - 5.0], [cx + 5.0, cy - K], [cx + 5.0, cy]),
+            ],
+            closed: true,
+        };
+        let c = coverage(16, 16, &[circle]);
+        let area: f32 = c.iter().sum();
+        assert!((area - std::f32::consts::PI * 25.0).abs() < 0.4, "{area}");
+        assert_eq!(c[8 * 16 + 8], 1.0);
+        assert_eq!(c[0], 0.0);
+    }
+
+    #[test]
+    fn a_frame_matches_tiny_skia_and_composites_opacity() {
+        use crate::render::drawing::Layer;
+        let item = |paths, paint, opacity| Item {
+            paths,
+            paint,
+            color: [0, 0, 0],
+            opacity,
+            window: None,
+            length: None,
+        };
+        let stroke = Paint::Stroke {
+            width: 2.0,
+            cap: LineCap::Round,
+            join: LineJoin::Round,
+        };
+        let line = SubPath::from_points(&[[4.0, 5.0], [30.0, 21.0]], false).unwrap();
+        let drawing = Drawing {
+            width: 40,
+            height: 30,
+            paper: [255, 255, 255],
+            layers: vec![Layer {
+                id: "t".into(),
+                items: vec![
+                    item(
+                        vec![rect(2.0, 2.0, 12.0, 12.0)],
+                        Paint::Fill { even_odd: false },
+                        0.5,
+                    ),
+                    item(vec![line], stroke, 1.0),
+                    item(
+                        vec![rect(20.0, 2.0, 36.0, 12.0), rect(24.0, 5.0, 30.0, 9.0)],
+                        Paint::Fill { even_odd: true },
+                        1.0,
+                    ),
+                ],
+            }],
+        };
+        let mut ours = Pixmap::new(40, 30).unwrap();
+        render_frame(&drawing, &mut ours, &mut Coverage::new(40, 30));
+        let theirs =
+            crate::render::paint::render_frame(&drawing, super::super::View::whole(40, 30))
+                .unwrap();
+        let (a, b) = (ours.data(), theirs.data());
+        // Half-opaque paint over paper inside the first square.
+        assert_eq!(a[4 * (3 * 40 + 3)], 128);
+        // The even-odd hole is paper, its ring ink.
+        assert_eq!(a[4 * (7 * 40 + 27)], 255);
+        assert_eq!(a[4 * (3 * 40 + 22)], 0);
+        // Everywhere within a few grey levels of tiny-skia's picture, and
+        // the same amount of ink.
+        let diff = a
+            .iter()
+            .zip(b)
+            .map(|(&x, &y)| (x as i32 - y as i32).abs())
+            .max()
+            .unwrap();
+        assert!(diff <= 40, "{diff}");
+        let ink = |d: &[u8]| d.chunks(4).map(|p| 255 - p[0] as u32).sum::<u32>() as f32;
+        assert!(
+            (ink(a) / ink(b) - 1.0).abs() < 0.03,
+            "{} {}",
+            ink(a),
+            ink(b)
+        );
+    }
+}
