@@ -495,3 +495,562 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
         tone: a.tone.clone(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::face::WindowName;
+
+    fn scene(width: u32, height: u32) -> Scene {
+        Scene {
+            width,
+            height,
+            regions: vec![],
+            strokes: vec![],
+            dots: vec![],
+            solids: vec![],
+            tone: None,
+        }
+    }
+
+    fn stroke(samples: Vec<Point>, closed: bool) -> Stroke {
+        Stroke {
+            window: Some(WindowName::LE),
+            length: samples.len() as f32,
+            closed,
+            fit: fit(&samples, closed, &FitParams::default()),
+            samples,
+            strength: None,
+            free_ends: [true; 2],
+            weight: 1.0,
+        }
+    }
+
+    fn region(samples: Vec<Point>) -> Region {
+        Region {
+            hole: false,
+            closed: true,
+            fit: fit(&samples, true, &FitParams::default()),
+            samples,
+        }
+    }
+
+    /// `n` points round a circle, the first `phase` steps past angle 0.
+    fn circle(c: Point, r: f32, n: usize, phase: f32) -> Vec<Point> {
+        (0..n)
+            .map(|i| {
+                let a = (i as f32 + phase) / n as f32 * std::f32::consts::TAU;
+                [c[0] + r * a.cos(), c[1] + r * a.sin()]
+            })
+            .collect()
+    }
+
+    /// Pixel centres along a row from `x0` to `x1` inclusive.
+    fn row(y: usize, x0: usize, x1: usize) -> Vec<Point> {
+        (x0..=x1)
+            .map(|x| [x as f32 + 0.5, y as f32 + 0.5])
+            .collect()
+    }
+
+    /// Pixel centres down a column from `y0` to `y1` inclusive.
+    fn column(x: usize, y0: usize, y1: usize) -> Vec<Point> {
+        (y0..=y1)
+            .map(|y| [x as f32 + 0.5, y as f32 + 0.5])
+            .collect()
+    }
+
+    /// The boundary of an axis-aligned square through pixel centres.
+    fn square(x0: usize, y0: usize, side: usize) -> Vec<Point> {
+        let (x1, y1) = (x0 + side, y0 + side);
+        let mut p = row(y0, x0, x1 - 1);
+        p.extend(column(x1, y0, y1 - 1));
+        p.extend(row(y1, x0 + 1, x1).into_iter().rev());
+        p.extend(column(x0, y0 + 1, y1).into_iter().rev());
+        p
+    }
+
+    fn morph(a: &Scene, b: &Scene, motion: RegionMotion) -> ScenePair {
+        morph_scenes(a, b, Metric::L2, &FitParams::default(), motion).unwrap()
+    }
+
+    fn near(p: Point, q: Point, eps: f32) -> bool {
+        (p[0] - q[0]).abs() <= eps && (p[1] - q[1]).abs() <= eps
+    }
+
+    fn on_ink(ink: &Bitmap, p: Point) -> bool {
+        let (x, y) = (p[0] - 0.5, p[1] - 0.5);
+        x.fract() == 0.0
+            && y.fract() == 0.0
+            && x >= 0.0
+            && y >= 0.0
+            && ink.get(x as usize, y as usize)
+    }
+
+    #[test]
+    fn ink_raster_marks_the_pixel_of_every_sample() {
+        let mut s = scene(10, 8);
+        s.strokes.push(stroke(vec![[1.2, 1.9], [2.99, 1.0]], false));
+        s.regions
+            .push(region(vec![[5.0, 5.0], [6.5, 5.0], [6.0, 6.5]]));
+        s.dots.push(SceneDot {
+            window: None,
+            at: [9.5, 7.5],
+            r: 1.0,
+        });
+        // Outside the frame: ignored, not wrapped or clamped.
+        s.dots.push(SceneDot {
+            window: None,
+            at: [-0.5, 3.0],
+            r: 0.0,
+        });
+        s.solids
+            .push(region(vec![[0.5, 7.5], [12.0, 7.5], [0.5, 20.0]]));
+        let ink = ink_raster(&s);
+        let want = [(1, 1), (2, 1), (5, 5), (6, 5), (6, 6), (9, 7), (0, 7)];
+        for (x, y) in want {
+            assert!(ink.get(x, y), "({x}, {y})");
+        }
+        assert_eq!(ink.count_ink(), want.len());
+    }
+
+    #[test]
+    fn an_open_chain_splits_where_its_targets_jump() {
+        let samples: Vec<Point> = (0..10).map(|i| [i as f32, 0.0]).collect();
+        let mut targets = samples.clone();
+        assert_eq!(pieces(&samples, &targets, false), None);
+        for t in &mut targets[4..] {
+            t[1] = 20.0;
+        }
+        assert_eq!(
+            pieces(&samples, &targets, false),
+            Some(vec![(0..=3).collect(), (4..=9).collect()])
+        );
+        // A gap no wider than three sample spacings is the chain's own
+        // spacing, not a jump.
+        let sparse: Vec<Point> = (0..10).map(|i| [10.0 * i as f32, 0.0]).collect();
+        let wide: Vec<Point> = sparse.iter().map(|p| [3.0 * p[0], 0.0]).collect();
+        assert_eq!(pieces(&sparse, &wide, false), None);
+        // Nor is any gap of at most 1.5 px.
+        let dense: Vec<Point> = (0..10).map(|i| [0.1 * i as f32, 0.0]).collect();
+        let spread: Vec<Point> = (0..10).map(|i| [1.5 * i as f32, 0.0]).collect();
+        assert_eq!(pieces(&dense, &spread, false), None);
+        // Only a loop is cut across its seam.
+        let ring = circle([0.0, 0.0], 10.0, 10, 0.0);
+        let spread: Vec<Point> = (0..10).map(|i| [10.0 * i as f32, 0.0]).collect();
+        assert_eq!(pieces(&ring, &spread, false), None);
+        assert_eq!(pieces(&ring, &spread, true), Some(vec![(0..10).collect()]));
+    }
+
+    #[test]
+    fn pieces_of_a_closed_chain_wrap_past_its_start() {
+        let samples = circle([0.0, 0.0], 10.0, 8, 0.0);
+        let lifted = |ix: &[usize]| {
+            let mut t = samples.clone();
+            for &i in ix {
+                t[i][1] += 40.0;
+            }
+            t
+        };
+        assert_eq!(pieces(&samples, &samples, true), None);
+        // Jumps after samples 2 and 5: the second piece runs on past the
+        // last sample round to the first.
+        assert_eq!(
+            pieces(&samples, &lifted(&[3, 4, 5]), true),
+            Some(vec![vec![3, 4, 5], vec![6, 7, 0, 1, 2]])
+        );
+        // One jump (after sample 2) opens the loop there into a single
+        // piece of every sample, starting just after it.
+        let one: Vec<Point> = (0..8)
+            .map(|i| [100.0 + 8.0 * ((i + 5) % 8) as f32, 100.0])
+            .collect();
+        assert_eq!(
+            pieces(&samples, &one, true),
+            Some(vec![vec![3, 4, 5, 6, 7, 0, 1, 2]])
+        );
+        // A piece ends at the last sample where a jump crosses the seam,
+        // and the next starts at sample 0.
+        assert_eq!(
+            pieces(&samples, &lifted(&[0, 1, 2, 3]), true),
+            Some(vec![vec![4, 5, 6, 7], vec![0, 1, 2, 3]])
+        );
+    }
+
+    #[test]
+    fn a_closed_stroke_between_two_lines_splits_into_wrapped_halves() {
+        // A's loop lies between two upright lines of B: the samples right
+        // of the centre go to the right line, the others to the left. The
+        // loop starts just past angle 0, in the right half, so the right
+        // piece wraps round past sample 0.
+        let n = 40;
+        let ring = circle([30.5, 30.5], 10.0, n, 0.5);
+        let mut a = scene(60, 60);
+        a.strokes.push(stroke(ring.clone(), true));
+        let mut b = scene(60, 60);
+        b.strokes.push(stroke(column(15, 15, 44), false));
+        b.strokes.push(stroke(column(45, 15, 44), false));
+        let pair = morph(&a, &b, RegionMotion::Fade);
+        assert_eq!(pair.from_a.strokes, 2);
+        let left: Vec<usize> = (10..30).collect();
+        let right: Vec<usize> = (30..40).chain(0..10).collect();
+        for (k, (ix, x)) in [(left, 15.5), (right, 45.5)].into_iter().enumerate() {
+            let (s, e) = (&pair.start.strokes[k], &pair.end.strokes[k]);
+            let want: Vec<Point> = ix.iter().map(|&i| ring[i]).collect();
+            assert_eq!(s.samples, want, "piece {k}");
+            assert!(!s.closed && !e.closed, "piece {k} is open");
+            // Every end of a piece of a loop is a cut, so none is free.
+            assert_eq!(s.free_ends, [false; 2]);
+            assert_eq!(e.free_ends, [false; 2]);
+            // The piece lands on its own line, in the same rows.
+            assert_eq!(e.samples.len(), want.len());
+            for (p, q) in want.iter().zip(&e.samples) {
+                assert_eq!(*q, [x, p[1].floor() + 0.5], "piece {k}");
+            }
+            // Both ends have the same curve structure, and the moved one is
+            // the straight line it lands on.
+            assert_eq!(s.fit.structure, e.fit.structure);
+            assert_eq!(s.fit.segments.len(), e.fit.segments.len());
+            assert!(!e.fit.segments.is_empty());
+            for c in &e.fit.segments {
+                for p in [c.p0, c.p1, c.p2, c.p3] {
+                    assert!((p[0] - x).abs() < 1e-3, "piece {k}: {c:?}");
+                }
+            }
+            // The piece's fit starts and ends at its samples.
+            let (first, last) = (s.fit.segments[0].p0, s.fit.segments.last().unwrap().p3);
+            assert!(near(first, want[0], 1e-4) && near(last, want[want.len() - 1], 1e-4));
+        }
+    }
+
+    #[test]
+    fn a_single_sample_piece_becomes_a_dot() {
+        // The last sample sits a row lower than the rest, nearer B's lower
+        // line: alone in its piece, it travels as a dot.
+        let mut samples = row(10, 5, 19);
+        samples.push([20.5, 11.5]);
+        let mut a = scene(40, 30);
+        a.strokes.push(stroke(samples.clone(), false));
+        let mut b = scene(40, 30);
+        b.strokes.push(stroke(row(5, 0, 30), false));
+        b.strokes.push(stroke(row(16, 0, 30), false));
+        let pair = morph(&a, &b, RegionMotion::Fade);
+        assert_eq!(pair.from_a.strokes, 1);
+        assert_eq!(pair.from_a.dots, 1);
+        let (s, e) = (&pair.start.strokes[0], &pair.end.strokes[0]);
+        assert_eq!(s.samples, samples[..15]);
+        assert_eq!(e.samples, row(5, 5, 19));
+        // The chain's own start stays free, the cut end does not.
+        assert_eq!(s.free_ends, [true, false]);
+        let dot = SceneDot {
+            window: Some(WindowName::LE),
+            at: [20.5, 11.5],
+            r: 0.0,
+        };
+        assert_eq!(pair.start.dots[0], dot);
+        assert_eq!(
+            pair.end.dots[0],
+            SceneDot {
+                at: [20.5, 16.5],
+                ..dot
+            }
+        );
+    }
+
+    #[test]
+    fn one_sample_pieces_of_an_outline_are_dropped() {
+        let mut samples = row(10, 5, 19);
+        samples.push([20.5, 11.5]);
+        let mut a = scene(40, 30);
+        a.regions.push(Region {
+            hole: true,
+            closed: false,
+            fit: fit(&samples, false, &FitParams::default()),
+            samples: samples.clone(),
+        });
+        let mut b = scene(40, 30);
+        b.strokes.push(stroke(row(5, 0, 30), false));
+        b.strokes.push(stroke(row(16, 0, 30), false));
+        let pair = morph(&a, &b, RegionMotion::Move);
+        assert_eq!(pair.from_a.regions, 1);
+        assert_eq!(pair.from_a.dots, 0);
+        assert_eq!(pair.start.regions[0].samples, samples[..15]);
+        assert!(pair.start.regions[0].hole);
+        assert_eq!(pair.end.regions[0].samples, row(5, 5, 19));
+    }
+
+    #[test]
+    fn a_refit_that_cannot_be_made_stands_still() {
+        let fixed = fit(&row(0, 0, 9), false, &FitParams::default());
+        let other: Vec<Cubic> = fixed
+            .segments
+            .iter()
+            .map(|c| Cubic::line([c.p0[0], 5.0], [c.p3[0], 5.0]))
+            .collect();
+        assert_eq!(moved_fit(&fixed, other.clone()).segments, other);
+        assert_eq!(moved_fit(&fixed, Vec::new()), fixed);
+        let mut extra = other.clone();
+        extra.push(Cubic::point([0.0, 0.0]));
+        assert_eq!(moved_fit(&fixed, extra), fixed);
+
+        // A stroke whose fit was made for other samples cannot be refitted
+        // to its moved ones: its curve stays where it is, its samples move.
+        let samples = row(10, 5, 24);
+        let mut s = stroke(samples.clone(), false);
+        s.fit = fit(&samples[..15], false, &FitParams::default());
+        assert!(refit(&samples, &s.fit.structure).is_empty());
+        let mut a = scene(40, 30);
+        a.strokes.push(s.clone());
+        let mut b = scene(40, 30);
+        b.strokes.push(stroke(row(5, 0, 30), false));
+        let pair = morph(&a, &b, RegionMotion::Fade);
+        assert_eq!(pair.from_a.strokes, 1);
+        assert_eq!(pair.start.strokes[0], s);
+        let e = &pair.end.strokes[0];
+        assert_eq!(e.fit, s.fit);
+        assert!(!e.fit.segments.is_empty());
+        assert_eq!(e.samples, row(5, 5, 24));
+        assert_eq!(lerp_scene(&pair, 0.5).strokes[0].fit, s.fit);
+    }
+
+    #[test]
+    fn coherent_targets_keep_a_common_shift() {
+        let samples = circle([20.0, 20.0], 8.0, 30, 0.0);
+        let shifted: Vec<Point> = samples.iter().map(|p| [p[0] + 2.0, p[1] - 3.0]).collect();
+        for closed in [false, true] {
+            let got = coherent_targets(&samples, &shifted, closed);
+            for (g, w) in got.iter().zip(&shifted) {
+                assert!(near(*g, *w, 1e-4), "{g:?} vs {w:?}");
+            }
+        }
+        // One stray target is spread over its neighbourhood: 17 samples
+        // each way round a loop, fewer at an open chain's end.
+        let mut stray = samples.clone();
+        stray[0][0] += 17.0;
+        let loop_ = coherent_targets(&samples, &stray, true);
+        assert!(near(loop_[0], [samples[0][0] + 1.0, samples[0][1]], 1e-4));
+        assert!(near(
+            loop_[29],
+            [samples[29][0] + 1.0, samples[29][1]],
+            1e-4
+        ));
+        assert!(near(loop_[15], samples[15], 1e-4));
+        let open = coherent_targets(&samples, &stray, false);
+        assert!(near(
+            open[0],
+            [samples[0][0] + 17.0 / 9.0, samples[0][1]],
+            1e-4
+        ));
+        assert!(near(open[29], samples[29], 1e-4));
+    }
+
+    /// Two portraits with every kind of item: a line, a loop, a dot, an
+    /// outline and a solid each.
+    fn two_portraits() -> (Scene, Scene) {
+        // The lines are whole rows of pixels, four rows apart, so each
+        // one's nearest ink runs along the other without a jump; the loop,
+        // in both, is its own nearest ink.
+        let ring = circle([30.5, 45.0], 8.0, 200, 0.0);
+        let mut a = scene(80, 60);
+        a.strokes.push(stroke(row(20, 10, 40), false));
+        a.strokes.push(stroke(ring.clone(), true));
+        a.dots.push(SceneDot {
+            window: Some(WindowName::RE),
+            at: [70.5, 45.5],
+            r: 1.5,
+        });
+        a.regions.push(region(square(62, 10, 10)));
+        a.solids.push(region(square(4, 48, 6)));
+        let mut b = scene(80, 60);
+        b.strokes.push(stroke(row(24, 8, 44), false));
+        b.strokes.push(stroke(ring, true));
+        b.dots.push(SceneDot {
+            window: Some(WindowName::RE),
+            at: [72.5, 47.5],
+            r: 0.0,
+        });
+        b.regions.push(region(square(60, 8, 14)));
+        b.solids.push(region(square(4, 46, 8)));
+        (a, b)
+    }
+
+    #[test]
+    fn the_ends_hold_matching_items_a_at_the_start_and_b_at_the_end() {
+        let (a, b) = two_portraits();
+        let pair = morph(&a, &b, RegionMotion::Move);
+        let (s, e, n) = (&pair.start, &pair.end, pair.from_a);
+        assert_eq!(s.strokes.len(), e.strokes.len());
+        assert_eq!(s.regions.len(), e.regions.len());
+        assert_eq!(s.dots.len(), e.dots.len());
+        assert_eq!(s.solids, e.solids);
+        assert_eq!(s.solids, [a.solids[0].clone(), b.solids[0].clone()]);
+        assert_eq!(n.solids, 1);
+        assert!(n.strokes <= s.strokes.len() && n.regions <= s.regions.len());
+        assert!(n.dots <= s.dots.len());
+        // Strokes that travel without a split are A's and B's own strokes
+        // at their own ends.
+        assert_eq!(n.strokes, 2);
+        assert_eq!(s.strokes[..2], a.strokes[..]);
+        assert_eq!(e.strokes[2..], b.strokes[..]);
+        assert_eq!(e.strokes[0].samples, row(24, 10, 40));
+        assert_eq!(s.strokes[2].samples[..3], [[10.5, 20.5]; 3]);
+        assert_eq!(s.dots[0], a.dots[0]);
+        assert_eq!(e.dots[n.dots], b.dots[0]);
+        assert_eq!(s.tone, a.tone);
+        // Every item has the same structure at both ends; what travels
+        // lands on the other portrait's ink.
+        let (ink_a, ink_b) = (ink_raster(&a), ink_raster(&b));
+        for (k, (x, y)) in s.strokes.iter().zip(&e.strokes).enumerate() {
+            assert_eq!(x.fit.structure, y.fit.structure);
+            assert_eq!(x.fit.segments.len(), y.fit.segments.len());
+            assert_eq!(x.samples.len(), y.samples.len());
+            let (moved, ink) = if k < n.strokes {
+                (y, &ink_b)
+            } else {
+                (x, &ink_a)
+            };
+            assert!(moved.samples.iter().all(|&p| on_ink(ink, p)), "stroke {k}");
+        }
+        for (k, (x, y)) in s.regions.iter().zip(&e.regions).enumerate() {
+            assert_eq!(x.fit.structure, y.fit.structure);
+            assert_eq!(x.samples.len(), y.samples.len());
+            assert_eq!(x.hole, y.hole);
+            let (moved, ink) = if k < n.regions {
+                (y, &ink_b)
+            } else {
+                (x, &ink_a)
+            };
+            assert!(moved.samples.iter().all(|&p| on_ink(ink, p)), "region {k}");
+        }
+        for (k, (x, y)) in s.dots.iter().zip(&e.dots).enumerate() {
+            assert_eq!((x.window, x.r), (y.window, y.r));
+            let moved = if k < n.dots { (y, &ink_b) } else { (x, &ink_a) };
+            assert!(on_ink(moved.1, moved.0.at), "dot {k}");
+        }
+        // A region that stays still is the same at both ends.
+        let still = morph(&a, &b, RegionMotion::Fade);
+        assert_eq!(
+            still.start.regions,
+            [a.regions[0].clone(), b.regions[0].clone()]
+        );
+        assert_eq!(still.start.regions, still.end.regions);
+        assert_eq!(still.from_a.regions, 1);
+    }
+
+    #[test]
+    fn the_lerp_starts_at_a_ends_at_b_and_is_linear_between() {
+        let (a, b) = two_portraits();
+        let pair = morph(&a, &b, RegionMotion::Move);
+        assert_eq!(lerp_scene(&pair, 0.0), pair.start);
+        let mid = lerp_scene(&pair, 0.5);
+        let last = lerp_scene(&pair, 1.0);
+        let (s, e) = (&pair.start, &pair.end);
+        let pts = |f: &Fit| -> Vec<Point> {
+            f.segments
+                .iter()
+                .flat_map(|c| [c.p0, c.p1, c.p2, c.p3])
+                .collect()
+        };
+        let mean = |p: Point, q: Point| [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+        let check = |x: &[Point], y: &[Point], m: &[Point], l: &[Point], what: &str| {
+            assert_eq!(x.len(), y.len());
+            assert_eq!(m.len(), x.len());
+            assert_eq!(l.len(), x.len());
+            for k in 0..x.len() {
+                assert!(near(l[k], y[k], 1e-4), "{what}: {:?} vs {:?}", l[k], y[k]);
+                assert!(near(m[k], mean(x[k], y[k]), 1e-4), "{what} at 1/2");
+            }
+        };
+        for i in 0..s.strokes.len() {
+            let (x, y) = (&s.strokes[i], &e.strokes[i]);
+            let (m, l) = (&mid.strokes[i], &last.strokes[i]);
+            check(&x.samples, &y.samples, &m.samples, &l.samples, "samples");
+            check(
+                &pts(&x.fit),
+                &pts(&y.fit),
+                &pts(&m.fit),
+                &pts(&l.fit),
+                "fit",
+            );
+            assert_eq!(l.fit.structure, y.fit.structure);
+            assert_eq!(l.weight, y.weight);
+        }
+        for i in 0..s.regions.len() {
+            let (x, y) = (&s.regions[i], &e.regions[i]);
+            let (m, l) = (&mid.regions[i], &last.regions[i]);
+            check(&x.samples, &y.samples, &m.samples, &l.samples, "region");
+            check(
+                &pts(&x.fit),
+                &pts(&y.fit),
+                &pts(&m.fit),
+                &pts(&l.fit),
+                "region fit",
+            );
+        }
+        let at = |d: &[SceneDot]| d.iter().map(|d| d.at).collect::<Vec<_>>();
+        check(
+            &at(&s.dots),
+            &at(&e.dots),
+            &at(&mid.dots),
+            &at(&last.dots),
+            "dots",
+        );
+        assert_eq!(last.solids, e.solids);
+    }
+
+    #[test]
+    fn line_layer_strokes_hand_their_weight_over() {
+        let mut a = scene(60, 60);
+        let mut la = stroke(circle([30.5, 30.5], 10.0, 60, 0.0), true);
+        la.strength = Some(vec![0.5; 60]);
+        a.strokes.push(la);
+        let mut b = scene(60, 60);
+        let mut lb = stroke(circle([30.5, 30.5], 12.0, 72, 0.0), true);
+        lb.strength = Some(vec![0.8; 72]);
+        b.strokes.push(lb);
+        let pair = morph(&a, &b, RegionMotion::Fade);
+        let weights = |s: &Scene| s.strokes.iter().map(|s| s.weight).collect::<Vec<_>>();
+        let na = pair.from_a.strokes;
+        let n = pair.start.strokes.len();
+        let want_start: Vec<f32> = (0..n).map(|i| if i < na { 1.0 } else { 0.0 }).collect();
+        let want_end: Vec<f32> = want_start.iter().map(|w| 1.0 - w).collect();
+        assert_eq!(weights(&pair.start), want_start);
+        assert_eq!(weights(&pair.end), want_end);
+        let q: Vec<f32> = want_start
+            .iter()
+            .map(|w| 0.75 * w + 0.25 * (1.0 - w))
+            .collect();
+        assert_eq!(weights(&lerp_scene(&pair, 0.25)), q);
+        // Each piece keeps the strengths of the samples it took.
+        for s in &pair.start.strokes {
+            let v = s.strength.as_ref().unwrap();
+            assert_eq!(v.len(), s.samples.len());
+        }
+        let first = &pair.start.strokes[0];
+        assert!(first.strength.as_ref().unwrap().iter().all(|&v| v == 0.5));
+    }
+
+    #[test]
+    fn portraits_must_match_in_size_and_have_ink() {
+        let (a, b) = two_portraits();
+        let small = scene(40, 60);
+        let p = FitParams::default();
+        let f = RegionMotion::Fade;
+        assert!(matches!(
+            morph_scenes(&a, &small, Metric::L2, &p, f),
+            Err(MorphError::SizeMismatch {
+                a_width: 80,
+                a_height: 60,
+                b_width: 40,
+                b_height: 60
+            })
+        ));
+        let empty = scene(80, 60);
+        assert!(matches!(
+            morph_scenes(&a, &empty, Metric::L2, &p, f),
+            Err(MorphError::NoInkB)
+        ));
+        assert!(matches!(
+            morph_scenes(&empty, &b, Metric::L2, &p, f),
+            Err(MorphError::NoInkA)
+        ));
+    }
+}

@@ -376,8 +376,10 @@ fn hatch_lines(regions: &[&Region], angle: f32, spacing: f32) -> Vec<SubPath> {
     let path = b.build();
     let mut out = Vec::new();
     let mut hatcher = Hatcher::new();
-    // lyon measures the hatch angle y-up; our image frame is y-down.
-    let options = HatchingOptions::angle(Angle::degrees(-angle)).with_tolerance(0.1);
+    // lyon's hatch lines run along (cos θ, −sin θ): in our y-down frame a
+    // positive angle already turns them counter-clockwise on the page, as
+    // the style says.
+    let options = HatchingOptions::angle(Angle::degrees(angle)).with_tolerance(0.1);
     hatcher.hatch_path(
         path.iter(),
         &options,
@@ -654,5 +656,429 @@ pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
         height: scene.height,
         paper: rgb(style.paper.color),
         layers,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lines::fit::{fit, FitParams};
+
+    fn scene(width: u32, height: u32) -> Scene {
+        Scene {
+            width,
+            height,
+            regions: vec![],
+            strokes: vec![],
+            dots: vec![],
+            solids: vec![],
+            tone: None,
+        }
+    }
+
+    fn detail_stroke(samples: Vec<Point>, closed: bool) -> Stroke {
+        Stroke {
+            window: Some(WindowName::LE),
+            length: 0.0,
+            closed,
+            fit: fit(&samples, closed, &FitParams::default()),
+            samples,
+            strength: None,
+            free_ends: [true; 2],
+            weight: 1.0,
+        }
+    }
+
+    /// A wave, so the fit has several segments.
+    fn wave() -> Vec<Point> {
+        (0..=80)
+            .map(|i| {
+                let x = 10.0 + i as f32;
+                [x, 50.0 + 15.0 * (x / 8.0).sin()]
+            })
+            .collect()
+    }
+
+    /// The boundary of an axis-aligned square, one sample per pixel, as a
+    /// closed chain.
+    fn square(x0: f32, y0: f32, side: f32) -> Vec<Point> {
+        let n = side as usize;
+        let mut pts = Vec::new();
+        for i in 0..n {
+            pts.push([x0 + i as f32, y0]);
+        }
+        for i in 0..n {
+            pts.push([x0 + side, y0 + i as f32]);
+        }
+        for i in 0..n {
+            pts.push([x0 + side - i as f32, y0 + side]);
+        }
+        for i in 0..n {
+            pts.push([x0, y0 + side - i as f32]);
+        }
+        pts
+    }
+
+    fn region(samples: Vec<Point>, hole: bool) -> Region {
+        Region {
+            hole,
+            closed: true,
+            fit: fit(&samples, true, &FitParams::default()),
+            samples,
+        }
+    }
+
+    /// The sub-path's on-curve points: its start and every segment's end.
+    fn ends(sp: &SubPath) -> Vec<Point> {
+        let mut out = vec![sp.start];
+        out.extend(sp.segs.iter().map(|s| match *s {
+            Seg::Line(p) | Seg::Cubic(_, _, p) => p,
+        }));
+        out
+    }
+
+    /// A straight horizontal centre line at y = 10 from x = 0 to 100 in
+    /// four segments.
+    fn straight() -> Vec<Cubic> {
+        (0..4)
+            .map(|k| Cubic::line([25.0 * k as f32, 10.0], [25.0 * (k + 1) as f32, 10.0]))
+            .collect()
+    }
+
+    /// The outline's full width at each break of [`straight`]: the spread
+    /// of its on-curve points in y at that x.
+    fn widths_at_breaks(sp: &SubPath) -> Vec<f32> {
+        let pts = ends(sp);
+        (0..=4)
+            .map(|k| {
+                let x = 25.0 * k as f32;
+                let ys: Vec<f32> = pts
+                    .iter()
+                    .filter(|p| (p[0] - x).abs() < 1e-4)
+                    .map(|p| p[1])
+                    .collect();
+                assert!(ys.len() >= 2, "both sides at x = {x}: {pts:?}");
+                let lo = ys.iter().copied().fold(f32::INFINITY, f32::min);
+                let hi = ys.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                hi - lo
+            })
+            .collect()
+    }
+
+    fn close(a: f32, b: f32, eps: f32) -> bool {
+        (a - b).abs() <= eps
+    }
+
+    #[test]
+    fn taper_narrows_towards_free_ends_only() {
+        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, [true; 2]).unwrap();
+        assert!(sp.closed);
+        let w = widths_at_breaks(&sp);
+        // The ramp is a quarter of the 100 px length: full width from 25 px
+        // in, the 0.08 hair at the tips.
+        let want = [0.16, 2.0, 2.0, 2.0, 0.16];
+        for (got, want) in w.iter().zip(want) {
+            assert!(close(*got, want, 1e-4), "widths {w:?}");
+        }
+        // Between tip and ramp's end the profile is the square root.
+        let half = tapered_outline(&straight(), |_, _| 2.0, 0.5, [true; 2]).unwrap();
+        let w = widths_at_breaks(&half);
+        assert!(close(w[1], 2.0 * 0.5f32.sqrt(), 1e-4), "widths {w:?}");
+        assert!(close(w[2], 2.0, 1e-4), "widths {w:?}");
+    }
+
+    #[test]
+    fn a_joined_end_keeps_its_width_and_is_rounded() {
+        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, [true, false]).unwrap();
+        let w = widths_at_breaks(&sp);
+        assert!(close(w[0], 0.16, 1e-4), "widths {w:?}");
+        assert!(close(w[4], 2.0, 1e-4), "widths {w:?}");
+        // The round cap reaches one half width beyond the end, and only
+        // there; the free end is cut straight at x = 0.
+        let pts = ends(&sp);
+        let max_x = pts.iter().map(|p| p[0]).fold(f32::NEG_INFINITY, f32::max);
+        let min_x = pts.iter().map(|p| p[0]).fold(f32::INFINITY, f32::min);
+        assert!(close(max_x, 101.0, 1e-4), "{pts:?}");
+        assert!(close(min_x, 0.0, 1e-4), "{pts:?}");
+        assert!(pts
+            .iter()
+            .any(|p| close(p[0], 101.0, 1e-4) && close(p[1], 10.0, 1e-4)));
+    }
+
+    #[test]
+    fn no_taper_gives_constant_width() {
+        for free in [[true; 2], [false; 2]] {
+            let sp = tapered_outline(&straight(), |_, _| 2.0, 0.0, free).unwrap();
+            let w = widths_at_breaks(&sp);
+            assert!(w.iter().all(|&v| close(v, 2.0, 1e-4)), "{free:?}: {w:?}");
+        }
+        // A style without taper strokes the centre line at the detail width.
+        let mut s = scene(100, 100);
+        s.strokes.push(detail_stroke(wave(), false));
+        let mut style = Style::default();
+        style.detail.width = 1.7;
+        let d = style_scene(&s, &style);
+        let item = &d.layers.iter().find(|l| l.id == "LE").unwrap().items[0];
+        assert_eq!(
+            item.paint,
+            Paint::Stroke {
+                width: 1.7,
+                cap: LineCap::Round,
+                join: LineJoin::Round
+            }
+        );
+        assert_eq!(
+            item.paths,
+            vec![SubPath::from_cubics(&s.strokes[0].fit.segments, false).unwrap()]
+        );
+    }
+
+    #[test]
+    fn style_taper_fills_open_strokes_and_strokes_closed_ones() {
+        let mut s = scene(100, 100);
+        s.strokes.push(detail_stroke(wave(), false));
+        let ring: Vec<Point> = (0..40)
+            .map(|i| {
+                let a = i as f32 / 40.0 * std::f32::consts::TAU;
+                [50.0 + 10.0 * a.cos(), 50.0 + 10.0 * a.sin()]
+            })
+            .collect();
+        s.strokes.push(detail_stroke(ring, true));
+        let mut style = Style::default();
+        style.detail.taper = 0.3;
+        style.detail.width = 3.0;
+        let d = style_scene(&s, &style);
+        let items = &d.layers.iter().find(|l| l.id == "LE").unwrap().items;
+        assert_eq!(items.len(), 2);
+        assert_eq!(items[0].paint, Paint::Fill { even_odd: false });
+        assert!(matches!(items[1].paint, Paint::Stroke { width, .. } if width == 3.0));
+        // The open stroke's outline is 3 px wide in the middle and a hair
+        // at its ends. Its on-curve points run out along one side (start,
+        // one per break), across the end, and back along the other, so
+        // break k's two sides are points k and 2n + 1 - k.
+        let pts = ends(&items[0].paths[0]);
+        let n = s.strokes[0].fit.segments.len();
+        assert!(n >= 3, "the wave needs several segments");
+        assert_eq!(pts.len(), 2 * n + 3);
+        let w: Vec<f32> = (0..=n).map(|k| dist(pts[k], pts[2 * n + 1 - k])).collect();
+        assert!(
+            close(w[0], 3.0 * 0.08, 1e-3) && close(w[n], 3.0 * 0.08, 1e-3),
+            "{w:?}"
+        );
+        assert!(
+            w[1..n].iter().all(|&v| v > w[0] && v <= 3.0 + 1e-3),
+            "{w:?}"
+        );
+        assert!(w.iter().any(|&v| close(v, 3.0, 1e-3)), "{w:?}");
+    }
+
+    #[test]
+    fn no_jitter_leaves_the_geometry_unchanged() {
+        let c = detail_stroke(wave(), false).fit.segments;
+        let mut rng = SplitMix(42);
+        assert_eq!(jittered(&c, 0.0, &mut rng), c);
+        // No numbers are drawn either, so later strokes' wobble is as it was.
+        assert_eq!(rng.0, 42);
+    }
+
+    #[test]
+    fn jitter_moves_points_by_at_most_its_amplitude_and_keeps_the_chain() {
+        let c = detail_stroke(wave(), false).fit.segments;
+        assert!(c.len() >= 2, "the wave needs several segments");
+        let j = jittered(&c, 0.8, &mut SplitMix(3));
+        assert_eq!(j.len(), c.len());
+        for (a, b) in c.iter().zip(&j) {
+            for (p, q) in [(a.p0, b.p0), (a.p1, b.p1), (a.p2, b.p2), (a.p3, b.p3)] {
+                assert!((p[0] - q[0]).abs() <= 0.8 && (p[1] - q[1]).abs() <= 0.8);
+            }
+        }
+        assert_ne!(j, c);
+        for w in j.windows(2) {
+            assert_eq!(w[0].p3, w[1].p0, "segments stay joined");
+        }
+    }
+
+    #[test]
+    fn jitter_is_the_same_for_a_seed_and_differs_for_another() {
+        let mut s = scene(100, 100);
+        s.strokes.push(detail_stroke(wave(), false));
+        s.strokes.push(detail_stroke(
+            wave().iter().map(|p| [p[0], p[1] - 20.0]).collect(),
+            false,
+        ));
+        let mut style = Style::default();
+        style.detail.jitter = 1.0;
+        style.detail.seed = 7;
+        let a = style_scene(&s, &style);
+        assert_eq!(style_scene(&s, &style), a);
+        style.detail.seed = 8;
+        let b = style_scene(&s, &style);
+        assert_ne!(b, a);
+        style.detail.jitter = 0.0;
+        let plain = style_scene(&s, &style);
+        assert_ne!(plain, a);
+        // Only the geometry moves.
+        let le = |d: &Drawing| {
+            d.layers
+                .iter()
+                .find(|l| l.id == "LE")
+                .unwrap()
+                .items
+                .clone()
+        };
+        for (x, y) in le(&a).iter().zip(le(&plain).iter()) {
+            assert_eq!((x.paint, x.color, x.opacity), (y.paint, y.color, y.opacity));
+            assert_eq!(ends(&x.paths[0]).len(), ends(&y.paths[0]).len());
+        }
+    }
+
+    #[test]
+    fn splitmix_is_spread_over_minus_one_to_one() {
+        let mut rng = SplitMix(1);
+        let v: Vec<f32> = (0..10_000).map(|_| rng.next()).collect();
+        assert!(v.iter().all(|x| (-1.0..1.0).contains(x)));
+        let mean = v.iter().sum::<f32>() / v.len() as f32;
+        assert!(mean.abs() < 0.03, "mean {mean}");
+        assert!(v.iter().any(|&x| x < -0.99) && v.iter().any(|&x| x > 0.99));
+    }
+
+    /// Each hatch line as its two ends.
+    fn segments(lines: &[SubPath]) -> Vec<(Point, Point)> {
+        lines
+            .iter()
+            .map(|sp| {
+                assert!(!sp.closed);
+                match sp.segs[..] {
+                    [Seg::Line(b)] => (sp.start, b),
+                    _ => panic!("not a two-point line: {sp:?}"),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn hatch_lines_lie_inside_at_the_angle_and_spacing() {
+        let sq = region(square(10.0, 10.0, 40.0), false);
+        for angle in [0.0f32, 30.0, 45.0, 90.0, -60.0, 135.0] {
+            let segs = segments(&hatch_lines(&[&sq], angle, 4.0));
+            let a = angle.to_radians();
+            // Positive angles turn counter-clockwise on the page, which
+            // in a y-down frame is towards negative y.
+            let dir = [a.cos(), -a.sin()];
+            let normal = [-dir[1], dir[0]];
+            // About one line per spacing across the square's extent along
+            // the normal.
+            let extent = 40.0 * (normal[0].abs() + normal[1].abs());
+            let n = segs.len() as f32;
+            assert!(
+                (n - extent / 4.0).abs() <= 1.5,
+                "{angle}°: {n} lines over {extent} px"
+            );
+            let mut offsets = Vec::new();
+            for &(p, q) in &segs {
+                for r in [p, q] {
+                    assert!(
+                        (10.0 - 1e-3..=50.0 + 1e-3).contains(&r[0])
+                            && (10.0 - 1e-3..=50.0 + 1e-3).contains(&r[1]),
+                        "{angle}°: {r:?} outside"
+                    );
+                }
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                let len = dx.hypot(dy);
+                assert!(len > 0.0);
+                let cross = (dx * dir[1] - dy * dir[0]) / len;
+                assert!(
+                    cross.abs() < 1e-4,
+                    "{angle}°: line {p:?}-{q:?} is off the angle"
+                );
+                // Each end on the square's boundary: a line runs across.
+                let on_edge = |r: Point| {
+                    [r[0] - 10.0, 50.0 - r[0], r[1] - 10.0, 50.0 - r[1]]
+                        .iter()
+                        .any(|d| d.abs() < 1e-3)
+                };
+                assert!(on_edge(p) && on_edge(q), "{angle}°: {p:?}-{q:?}");
+                offsets.push(p[0] * normal[0] + p[1] * normal[1]);
+            }
+            offsets.sort_by(f32::total_cmp);
+            for w in offsets.windows(2) {
+                assert!((w[1] - w[0] - 4.0).abs() < 1e-3, "{angle}°: {offsets:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn hatching_leaves_holes_empty() {
+        let outer = region(square(0.0, 0.0, 60.0), false);
+        let hole = region(square(20.0, 20.0, 20.0), true);
+        let segs = segments(&hatch_lines(&[&outer, &hole], 0.0, 3.0));
+        let mut across_hole = 0;
+        for (p, q) in segs {
+            assert_eq!(p[1], q[1]);
+            let (lo, hi) = (p[0].min(q[0]), p[0].max(q[0]));
+            if p[1] > 20.0 && p[1] < 40.0 {
+                across_hole += 1;
+                // Beside the hole: a 20 px piece on either side of it.
+                assert!(hi <= 20.0 + 1e-3 || lo >= 40.0 - 1e-3, "{p:?}-{q:?}");
+                assert!((hi - lo - 20.0).abs() < 1e-3, "{p:?}-{q:?}");
+            } else {
+                assert!((hi - lo - 60.0).abs() < 1e-3, "{p:?}-{q:?}");
+            }
+        }
+        assert!(across_hole >= 2 * 6, "{across_hole} pieces beside the hole");
+    }
+
+    #[test]
+    fn hatching_needs_a_closed_shape_with_area() {
+        let flat = region((0..20).map(|i| [i as f32, 5.0]).collect(), false);
+        assert!(hatch_lines(&[&flat], 45.0, 2.0).is_empty());
+        let mut open = region(square(0.0, 0.0, 20.0), false);
+        open.closed = false;
+        assert!(hatch_lines(&[&open], 45.0, 2.0).is_empty());
+        assert!(hatch_lines(&[], 45.0, 2.0).is_empty());
+    }
+
+    #[test]
+    fn base_hatch_is_drawn_as_the_style_says() {
+        let mut s = scene(60, 60);
+        s.regions.push(region(square(10.0, 10.0, 40.0), false));
+        let mut style = Style::default();
+        style.base.mode = BaseMode::Hatch;
+        style.base.hatch_angle = 30.0;
+        style.base.hatch_spacing = 5.0;
+        style.base.hatch_width = 0.7;
+        style.base.color = Color::new(10, 20, 30);
+        style.base.opacity = 0.4;
+        let d = style_scene(&s, &style);
+        let base = &d.layers[0];
+        assert_eq!(base.id, "base");
+        assert_eq!(base.items.len(), 1);
+        let item = &base.items[0];
+        assert_eq!(
+            item.paint,
+            Paint::Stroke {
+                width: 0.7,
+                cap: LineCap::Butt,
+                join: LineJoin::Miter
+            }
+        );
+        assert_eq!((item.color, item.opacity), ([10, 20, 30], 0.4));
+        // Along (cos a, -sin a) for a = 30°, then 120° for the cross set.
+        let along = |lines: &[SubPath], a: f32| {
+            let d = [a.to_radians().cos(), -a.to_radians().sin()];
+            let segs = segments(lines);
+            !segs.is_empty()
+                && segs.iter().all(|(p, q)| {
+                    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                    ((dx * d[1] - dy * d[0]) / dx.hypot(dy)).abs() < 1e-4
+                })
+        };
+        assert!(along(&item.paths, 30.0));
+        style.base.cross_hatch = true;
+        let d = style_scene(&s, &style);
+        let items = &d.layers[0].items;
+        assert_eq!(items.len(), 2);
+        assert_eq!(items[0], item.clone());
+        assert!(along(&items[1].paths, 120.0));
     }
 }
