@@ -434,9 +434,9 @@ fn gif_shown(path: &std::path::Path) -> Vec<image::GrayImage> {
 #[test]
 fn the_last_frame_is_b_aligned_and_nothing_outside_it() {
     use linemorph::face::Similarity;
-    use linemorph::render::paint::{render_frame, to_rgb};
+    use linemorph::render::coverage::{render_frame, Coverage};
+    use linemorph::render::paint::to_rgb;
     use linemorph::render::styling::style_scene;
-    use linemorph::render::View;
     let dir = scratch("ends");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
     let folder = dir.join("f/");
@@ -462,14 +462,14 @@ fn the_last_frame_is_b_aligned_and_nothing_outside_it() {
         m.scale
     );
     let style = linemorph::style::Style::default();
-    let expect_b = to_rgb(
-        &render_frame(
-            &style_scene(&pb.scene(&style).transformed(&m, w, h), &style),
-            View::whole(w, h),
-        )
-        .unwrap(),
-    );
-    let expect_a = to_rgb(&render_frame(&pa.drawing(&style), View::whole(w, h)).unwrap());
+    // Drawn as the animation draws its frames.
+    let draw = |d: &linemorph::render::drawing::Drawing| {
+        let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
+        render_frame(d, &mut pixmap, &mut Coverage::new(w as usize, h as usize));
+        to_rgb(&pixmap)
+    };
+    let expect_b = draw(&style_scene(&pb.scene(&style).transformed(&m, w, h), &style));
+    let expect_a = draw(&pa.drawing(&style));
     let last = read(&folder.join("frame_003.png"));
     assert!(last == expect_b, "the last frame is B's aligned portrait");
     assert!(
