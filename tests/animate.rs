@@ -468,7 +468,10 @@ fn the_last_frame_is_b_aligned_and_nothing_outside_it() {
         render_frame(d, &mut pixmap, &mut Coverage::new(w as usize, h as usize));
         to_rgb(&pixmap)
     };
-    let expect_b = draw(&style_scene(&pb.scene(&style).transformed(&m, w, h), &style));
+    let expect_b = draw(&style_scene(
+        &pb.scene(&style).transformed(&m, w, h),
+        &style,
+    ));
     let expect_a = draw(&pa.drawing(&style));
     let last = read(&folder.join("frame_003.png"));
     assert!(last == expect_b, "the last frame is B's aligned portrait");

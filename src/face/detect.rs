@@ -17,7 +17,7 @@ const MODEL: &[u8] = include_bytes!("../../assets/model/seeta_fd_frontal_v1.0.bi
 const DETECT_SIDE: u32 = 640;
 
 /// Finds the most confident frontal face in a luma image and returns its box
-/// in photo pixels, or `None` when there is none. Cost: about 0.1 s for a
+/// in photo pixels, or `None` when there is none. Cost: about 0.05 s for a
 /// 512-px photo, independent of photo size above 640 px.
 pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     let (w, h) = luma.dimensions();
@@ -40,10 +40,11 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     };
     let model = rustface::read_model(std::io::Cursor::new(MODEL)).ok()?;
     let mut detector = rustface::create_detector_with_model(model);
-    // A face under a twentieth of the photo's longer side is too small to
-    // draw its lines; not searching for one skips the pyramid's largest
-    // (costliest) levels.
-    detector.set_min_face_size((img.width().max(img.height()) / 20).max(20));
+    // A portrait's face spans a fifth to a half of the photo's longer side.
+    // Starting the search at a twelfth skips the pyramid's largest levels,
+    // two thirds of the cost; the detector's coarsest windows still find a
+    // face down to about a twentieth (see the test).
+    detector.set_min_face_size((img.width().max(img.height()) / 12).max(20));
     detector.set_score_thresh(2.0);
     detector.set_pyramid_scale_factor(0.8);
     detector.set_slide_window_step(4, 4);
@@ -63,4 +64,42 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
         h,
     );
     (r.w >= 8 && r.h >= 8).then_some(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The astronaut sample (a 96-px face in 512 × 512) pasted on a grey
+    /// canvas of `side` pixels.
+    fn padded(side: u32) -> GrayImage {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/samples/astronaut.png");
+        let photo = image::open(path).unwrap().to_luma8();
+        let mut canvas = GrayImage::from_pixel(side, side, image::Luma([128]));
+        image::imageops::replace(&mut canvas, &photo, 0, 0);
+        canvas
+    }
+
+    #[test]
+    fn finds_a_face_down_to_a_twentieth_of_the_longer_side() {
+        let f = detect_face(&padded(512)).expect("the sample's face");
+        assert!(
+            (170..=182).contains(&f.x) && (85..=110).contains(&f.w),
+            "{f:?}"
+        );
+        // A tenth and a twentieth of the side: still found, in the same
+        // place.
+        for side in [960, 1920] {
+            let g = detect_face(&padded(side)).expect("a small face");
+            assert!(
+                g.x.abs_diff(f.x) <= 8 && g.w.abs_diff(f.w) <= 12,
+                "{side}: {g:?} {f:?}"
+            );
+        }
+        // A grey canvas has none.
+        assert_eq!(
+            detect_face(&GrayImage::from_pixel(640, 480, image::Luma([128]))),
+            None
+        );
+    }
 }
