@@ -17,7 +17,7 @@ const MODEL: &[u8] = include_bytes!("../../assets/model/seeta_fd_frontal_v1.0.bi
 const DETECT_SIDE: u32 = 640;
 
 /// Finds the most confident frontal face in a luma image and returns its box
-/// in photo pixels, or `None` when there is none. Cost: about 0.05 s for a
+/// in photo pixels, or `None` when there is none. Cost: about 0.1 s for a
 /// 512-px photo, independent of photo size above 640 px.
 pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     let (w, h) = luma.dimensions();
@@ -40,11 +40,9 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     };
     let model = rustface::read_model(std::io::Cursor::new(MODEL)).ok()?;
     let mut detector = rustface::create_detector_with_model(model);
-    // A portrait's face spans a fifth to a half of the photo's longer side.
-    // Starting the search at a twelfth skips the pyramid's largest levels,
-    // two thirds of the cost; the detector's coarsest windows still find a
-    // face down to about a twentieth (see the test).
-    detector.set_min_face_size((img.width().max(img.height()) / 12).max(20));
+    // A face under a twentieth of the photo's longer side is too small to
+    // draw its lines.
+    detector.set_min_face_size((img.width().max(img.height()) / 20).max(20));
     detector.set_score_thresh(2.0);
     detector.set_pyramid_scale_factor(0.8);
     detector.set_slide_window_step(4, 4);
