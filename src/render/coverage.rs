@@ -162,22 +162,34 @@ impl Coverage {
         // A polyline of n pieces strays at most 3/4 · max |second
         // difference| / n² from the cubic.
         let dd = |p: Point, q: Point, r: Point| {
-            (p[0] - 2.0 * q[0] + r[0]).hypot(p[1] - 2.0 * q[1] + r[1])
+            let (x, y) = (p[0] - 2.0 * q[0] + r[0], p[1] - 2.0 * q[1] + r[1]);
+            x * x + y * y
         };
-        let m = dd(a, c1, c2).max(dd(c1, c2, b));
-        let n = ((0.75 * m / TOLERANCE).sqrt().ceil() as usize).clamp(1, 256);
-        let mut prev = a;
-        for i in 1..=n {
-            let t = i as f32 / n as f32;
-            let u = 1.0 - t;
-            let (w0, w1, w2, w3) = (u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t);
-            let p = [
-                w0 * a[0] + w1 * c1[0] + w2 * c2[0] + w3 * b[0],
-                w0 * a[1] + w1 * c1[1] + w2 * c2[1] + w3 * b[1],
-            ];
-            self.line(prev, p);
-            prev = p;
+        let m = dd(a, c1, c2).max(dd(c1, c2, b)).sqrt();
+        let n = ((0.75 * m / TOLERANCE).sqrt().ceil() as i32).clamp(1, 256) as usize;
+        // Forward differences of the polynomial at steps of 1/n: three
+        // additions per point instead of its evaluation.
+        let h = 1.0 / n as f32;
+        let mut p = a;
+        let (mut d1, mut d2, mut d3) = ([0.0f32; 2], [0.0f32; 2], [0.0f32; 2]);
+        for k in 0..2 {
+            // The power-basis coefficients: p(t) = a + c·t + q·t² + e·t³.
+            let c = 3.0 * (c1[k] - a[k]);
+            let q = 3.0 * (c2[k] - 2.0 * c1[k] + a[k]);
+            let e = b[k] - 3.0 * c2[k] + 3.0 * c1[k] - a[k];
+            d1[k] = c * h + q * h * h + e * h * h * h;
+            d2[k] = 2.0 * q * h * h + 6.0 * e * h * h * h;
+            d3[k] = 6.0 * e * h * h * h;
         }
+        for _ in 1..n {
+            let q = [p[0] + d1[0], p[1] + d1[1]];
+            self.line(p, q);
+            p = q;
+            d1 = [d1[0] + d2[0], d1[1] + d2[1]];
+            d2 = [d2[0] + d3[0], d2[1] + d3[1]];
+        }
+        // The last point exactly, so a chain's pieces meet without a gap.
+        self.line(p, b);
     }
 
     /// Adds a sub-path as a filled outline (an open one is closed by a
@@ -482,7 +494,7 @@ mod tests {
         let c = coverage(16, 16, &[circle]);
         let area: f32 = c.iter().sum();
         assert!((area - std::f32::consts::PI * 25.0).abs() < 0.4, "{area}");
-        assert_eq!(c[8 * 16 + 8], 1.0);
+        assert!(c[8 * 16 + 8] > 0.9999);
         assert_eq!(c[0], 0.0);
     }
 

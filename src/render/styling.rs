@@ -269,7 +269,10 @@ fn round_cap(p: Point, n: Point, h: f32, segs: &mut Vec<Seg>) {
 }
 
 fn dist(a: Point, b: Point) -> f32 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    // Not `hypot`: its care for overflow costs a library call per point
+    // of every frame, and pixel coordinates never come near it.
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    (dx * dx + dy * dy).sqrt()
 }
 
 fn sub(a: Point, b: Point) -> Point {
@@ -277,7 +280,7 @@ fn sub(a: Point, b: Point) -> Point {
 }
 
 fn unit(v: Point) -> Point {
-    let n = v[0].hypot(v[1]);
+    let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
     if n > 1e-6 {
         [v[0] / n, v[1] / n]
     } else {
@@ -289,7 +292,7 @@ fn unit(v: Point) -> Point {
 fn first_nonzero(vs: &[Point]) -> Point {
     vs.iter()
         .copied()
-        .find(|v| v[0].hypot(v[1]) > 1e-6)
+        .find(|v| v[0] * v[0] + v[1] * v[1] > 1e-12)
         .unwrap_or([0.0, 0.0])
 }
 
