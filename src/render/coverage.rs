@@ -13,9 +13,10 @@
 //! that overlap come out as their union, as one SVG path of them would. Even-odd fills, which accumulation cannot resolve, are handed to
 //! tiny-skia in their place in the drawing order.
 
-use tiny_skia::{FillRule, Paint as SkPaint, PathBuilder, Pixmap, Stroke, Transform};
+use tiny_skia::{FillRule, Paint as SkPaint, Pixmap, Transform};
 
-use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
+use super::drawing::{Drawing, Item, Paint, Seg, SubPath};
+use super::paint::{build_path, sk_stroke};
 use crate::lines::bezier::Point;
 
 /// How far a flattened curve may stray from the curve, pixels: chords cut
@@ -321,45 +322,14 @@ fn add_item(item: &Item, cov: &mut Coverage) {
     match item.paint {
         Paint::Fill { .. } => item.paths.iter().for_each(|sp| cov.sub_path(sp)),
         Paint::Stroke { width, cap, join } => {
-            let Some(path) = sk_path(&item.paths) else {
+            let Some(path) = build_path(&item.paths) else {
                 return;
             };
-            let stroke = Stroke {
-                width,
-                line_cap: match cap {
-                    LineCap::Butt => tiny_skia::LineCap::Butt,
-                    LineCap::Round => tiny_skia::LineCap::Round,
-                    LineCap::Square => tiny_skia::LineCap::Square,
-                },
-                line_join: match join {
-                    LineJoin::Miter => tiny_skia::LineJoin::Miter,
-                    LineJoin::Round => tiny_skia::LineJoin::Round,
-                    LineJoin::Bevel => tiny_skia::LineJoin::Bevel,
-                },
-                ..Stroke::default()
-            };
-            if let Some(outline) = path.stroke(&stroke, 1.0) {
+            if let Some(outline) = path.stroke(&sk_stroke(width, cap, join), 1.0) {
                 cov.sk_path(&outline);
             }
         }
     }
-}
-
-fn sk_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
-    let mut pb = PathBuilder::new();
-    for sp in paths {
-        pb.move_to(sp.start[0], sp.start[1]);
-        for seg in &sp.segs {
-            match *seg {
-                Seg::Line(p) => pb.line_to(p[0], p[1]),
-                Seg::Cubic(a, b, c) => pb.cubic_to(a[0], a[1], b[0], b[1], c[0], c[1]),
-            }
-        }
-        if sp.closed {
-            pb.close();
-        }
-    }
-    pb.finish()
 }
 
 /// Paints `color` at `opacity` over the pixmap by the accumulated
@@ -378,7 +348,7 @@ fn composite(cov: &mut Coverage, pixmap: &mut Pixmap, color: [u8; 3], opacity: f
 }
 
 fn fill_even_odd(item: &Item, pixmap: &mut Pixmap) {
-    let Some(path) = sk_path(&item.paths) else {
+    let Some(path) = build_path(&item.paths) else {
         return;
     };
     let mut paint = SkPaint::default();
@@ -500,7 +470,7 @@ mod tests {
 
     #[test]
     fn a_frame_matches_tiny_skia_and_composites_opacity() {
-        use crate::render::drawing::Layer;
+        use crate::render::drawing::{Layer, LineCap, LineJoin};
         let item = |paths, paint, opacity| Item {
             paths,
             paint,

@@ -5,7 +5,8 @@ use tiny_skia::{FillRule, Paint as SkPaint, PathBuilder, Pixmap, Stroke, Transfo
 use super::drawing::{Drawing, LineCap, LineJoin, Paint, Seg, SubPath};
 use super::raster::View;
 
-fn build_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
+/// Our sub-paths as one tiny-skia path; `None` when empty.
+pub(crate) fn build_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
     let mut pb = PathBuilder::new();
     for sp in paths {
         pb.move_to(sp.start[0], sp.start[1]);
@@ -107,24 +108,29 @@ pub fn render_into(drawing: &Drawing, view: View, pixmap: &mut Pixmap) {
                     pixmap.fill_path(&path, &paint, rule, transform, None);
                 }
                 Paint::Stroke { width, cap, join } => {
-                    let stroke = Stroke {
-                        width,
-                        line_cap: match cap {
-                            LineCap::Butt => tiny_skia::LineCap::Butt,
-                            LineCap::Round => tiny_skia::LineCap::Round,
-                            LineCap::Square => tiny_skia::LineCap::Square,
-                        },
-                        line_join: match join {
-                            LineJoin::Miter => tiny_skia::LineJoin::Miter,
-                            LineJoin::Round => tiny_skia::LineJoin::Round,
-                            LineJoin::Bevel => tiny_skia::LineJoin::Bevel,
-                        },
-                        ..Stroke::default()
-                    };
+                    let stroke = sk_stroke(width, cap, join);
                     pixmap.stroke_path(&path, &paint, &stroke, transform, None);
                 }
             }
         }
+    }
+}
+
+/// tiny-skia's stroke settings for ours.
+pub(crate) fn sk_stroke(width: f32, cap: LineCap, join: LineJoin) -> Stroke {
+    Stroke {
+        width,
+        line_cap: match cap {
+            LineCap::Butt => tiny_skia::LineCap::Butt,
+            LineCap::Round => tiny_skia::LineCap::Round,
+            LineCap::Square => tiny_skia::LineCap::Square,
+        },
+        line_join: match join {
+            LineJoin::Miter => tiny_skia::LineJoin::Miter,
+            LineJoin::Round => tiny_skia::LineJoin::Round,
+            LineJoin::Bevel => tiny_skia::LineJoin::Bevel,
+        },
+        ..Stroke::default()
     }
 }
 
