@@ -401,15 +401,7 @@ impl Animation {
             .map(|ink| {
                 // Pixel mode moves the ink itself: nothing to trace.
                 if matches!(opts.mode, MorphMode::Pixels(_)) {
-                    return Scene {
-                        width: ink.width() as u32,
-                        height: ink.height() as u32,
-                        regions: Vec::new(),
-                        strokes: Vec::new(),
-                        dots: Vec::new(),
-                        solids: Vec::new(),
-                        tone: None,
-                    };
+                    return Scene::empty(ink.width() as u32, ink.height() as u32);
                 }
                 crate::scene::art_scene(
                     ink,

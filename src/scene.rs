@@ -90,6 +90,19 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// A scene of nothing on a `width × height` photo.
+    pub fn empty(width: u32, height: u32) -> Scene {
+        Scene {
+            width,
+            height,
+            regions: vec![],
+            strokes: vec![],
+            dots: vec![],
+            solids: vec![],
+            tone: None,
+        }
+    }
+
     /// This scene carried by the similarity `m` into a `width × height`
     /// frame: every sample, curve, dot and solid moved and scaled, lengths
     /// and dot radii scaled, the tone resampled. The drawing is the same

@@ -304,13 +304,8 @@ pub fn morph_scenes(
     let ft_a = feature_transform_metric(&ink_a, metric).map_err(|_| MorphError::NoInkA)?;
 
     let mut start = Scene {
-        width: a.width,
-        height: a.height,
-        regions: vec![],
-        strokes: vec![],
-        dots: vec![],
-        solids: vec![],
         tone: a.tone.clone(),
+        ..Scene::empty(a.width, a.height)
     };
     let mut end = Scene {
         tone: b.tone.clone(),
@@ -502,15 +497,7 @@ mod tests {
     use crate::face::WindowName;
 
     fn scene(width: u32, height: u32) -> Scene {
-        Scene {
-            width,
-            height,
-            regions: vec![],
-            strokes: vec![],
-            dots: vec![],
-            solids: vec![],
-            tone: None,
-        }
+        Scene::empty(width, height)
     }
 
     fn stroke(samples: Vec<Point>, closed: bool) -> Stroke {

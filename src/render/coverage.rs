@@ -10,13 +10,14 @@
 //! identically painted items, instead of one rasterizer set-up per item.
 //!
 //! Within a run, coverage is the winding number clamped to 1, so strokes
-//! that overlap come out as their union, as one SVG path of them would. Even-odd fills, which accumulation cannot resolve, are handed to
+//! that overlap come out as their union, as one SVG path of them would.
+//! Even-odd fills, which accumulation cannot resolve, are handed to
 //! tiny-skia in their place in the drawing order.
 
-use tiny_skia::{FillRule, Paint as SkPaint, Pixmap, Transform};
+use tiny_skia::{FillRule, Pixmap, Transform};
 
 use super::drawing::{Drawing, Item, Paint, Seg, SubPath};
-use super::paint::{build_path, sk_stroke};
+use super::paint::{build_path, sk_paint, sk_stroke};
 use crate::lines::bezier::Point;
 
 /// How far a flattened curve may stray from the curve, pixels: chords cut
@@ -281,9 +282,9 @@ impl Coverage {
 
 /// Renders a drawing at its size (photo pixels, no view) into `pixmap`
 /// (opaque RGBA, the drawing's size), with `cov` as scratch (its size).
-/// Runs of items painted alike (colour, opacity, paint) are composited as one; even-odd
-/// fills go to tiny-skia. Cost: O(path length + width × rows each run
-/// spans).
+/// Runs of items painted alike (colour, opacity, paint) are composited as
+/// one; even-odd fills go to tiny-skia. Cost: O(path length + the box each
+/// run spans).
 pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) {
     let [r, g, b] = drawing.paper;
     pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
@@ -306,16 +307,13 @@ pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) 
     }
 }
 
-/// Whether `b` joins a run that `a` started: the same colour, opacity and
-/// paint, and not even-odd. A run is composited once, as an SVG group with
+/// Whether `b` joins a run that `a` (never an even-odd fill) started: the
+/// same colour, opacity and paint. A run is composited once, as an SVG group with
 /// an opacity is: right for a cross-faded part of a morph, whose strokes
 /// fade together; where two strokes translucent in themselves overlap, an
 /// SVG viewer draws that spot darker than this does.
 fn runs_with(a: &Item, b: &Item) -> bool {
-    a.opacity == b.opacity
-        && a.color == b.color
-        && a.paint == b.paint
-        && !matches!(b.paint, Paint::Fill { even_odd: true })
+    a.opacity == b.opacity && a.color == b.color && a.paint == b.paint
 }
 
 fn add_item(item: &Item, cov: &mut Coverage) {
@@ -348,25 +346,16 @@ fn composite(cov: &mut Coverage, pixmap: &mut Pixmap, color: [u8; 3], opacity: f
 }
 
 fn fill_even_odd(item: &Item, pixmap: &mut Pixmap) {
-    let Some(path) = build_path(&item.paths) else {
-        return;
-    };
-    let mut paint = SkPaint::default();
-    let [r, g, b] = item.color;
-    paint.set_color_rgba8(
-        r,
-        g,
-        b,
-        (item.opacity.clamp(0.0, 1.0) * 255.0).round() as u8,
-    );
-    paint.anti_alias = true;
-    pixmap.fill_path(
-        &path,
-        &paint,
-        FillRule::EvenOdd,
-        Transform::identity(),
-        None,
-    );
+    if let Some(path) = build_path(&item.paths) {
+        let paint = sk_paint(item);
+        pixmap.fill_path(
+            &path,
+            &paint,
+            FillRule::EvenOdd,
+            Transform::identity(),
+            None,
+        );
+    }
 }
 
 /// `x.floor()` without the library call it compiles to on a baseline
@@ -471,14 +460,7 @@ mod tests {
     #[test]
     fn a_frame_matches_tiny_skia_and_composites_opacity() {
         use crate::render::drawing::{Layer, LineCap, LineJoin};
-        let item = |paths, paint, opacity| Item {
-            paths,
-            paint,
-            color: [0, 0, 0],
-            opacity,
-            window: None,
-            length: None,
-        };
+        let item = Item::black;
         let stroke = Paint::Stroke {
             width: 2.0,
             cap: LineCap::Round,
@@ -509,7 +491,7 @@ mod tests {
         let mut ours = Pixmap::new(40, 30).unwrap();
         render_frame(&drawing, &mut ours, &mut Coverage::new(40, 30));
         let theirs =
-            crate::render::paint::render_frame(&drawing, super::super::View::whole(40, 30))
+            crate::render::paint::render_at_size(&drawing, super::super::View::whole(40, 30))
                 .unwrap();
         let (a, b) = (ours.data(), theirs.data());
         // Half-opaque paint over paper inside the first square.

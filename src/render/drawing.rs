@@ -109,6 +109,21 @@ pub struct Item {
     pub length: Option<f32>,
 }
 
+#[cfg(test)]
+impl Item {
+    /// A black item with no window, for tests.
+    pub(crate) fn black(paths: Vec<SubPath>, paint: Paint, opacity: f32) -> Item {
+        Item {
+            paths,
+            paint,
+            color: [0, 0, 0],
+            opacity,
+            window: None,
+            length: None,
+        }
+    }
+}
+
 /// A named group of items, drawn in order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layer {

@@ -2,7 +2,7 @@
 
 use tiny_skia::{FillRule, Paint as SkPaint, PathBuilder, Pixmap, Stroke, Transform};
 
-use super::drawing::{Drawing, LineCap, LineJoin, Paint, Seg, SubPath};
+use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
 use super::raster::View;
 
 /// Our sub-paths as one tiny-skia path; `None` when empty.
@@ -39,9 +39,9 @@ const SUPERSAMPLED_PIXELS: u64 = 16 << 20;
 pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
     let (w, h) = view.output_size();
     if w as u64 * h as u64 > SUPERSAMPLED_PIXELS {
-        return render_frame(drawing, view);
+        return render_at_size(drawing, view);
     }
-    let big = render_frame(
+    let big = render_at_size(
         drawing,
         View {
             zoom: 2.0 * view.zoom,
@@ -70,21 +70,12 @@ pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
 }
 
 /// Renders the `view` of a drawing at its size, one sample per pixel as
-/// tiny-skia anti-aliases: for animation frames, where speed matters more
-/// than the last grey level of a hairline. `None` when the output would be
-/// too large for tiny-skia. Cost: O(output pixels + path segments).
-pub fn render_frame(drawing: &Drawing, view: View) -> Option<Pixmap> {
+/// tiny-skia anti-aliases (thin lines get a little less ink than their
+/// geometry; see [`render_drawing`]). `None` when the output would be too
+/// large for tiny-skia. Cost: O(output pixels + path segments).
+pub fn render_at_size(drawing: &Drawing, view: View) -> Option<Pixmap> {
     let (w, h) = view.output_size();
     let mut pixmap = Pixmap::new(w, h)?;
-    render_into(drawing, view, &mut pixmap);
-    Some(pixmap)
-}
-
-/// Renders like [`render_frame`] into `pixmap`, reusing its buffer: for
-/// animation frames drawn one after the other into the same canvas. The
-/// pixmap's size is the output's; the view is drawn from its top left.
-/// Cost: O(output pixels + path segments), no allocation of the canvas.
-pub fn render_into(drawing: &Drawing, view: View, pixmap: &mut Pixmap) {
     let [r, g, b] = drawing.paper;
     pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
     let transform = Transform::from_translate(-view.x, -view.y).post_scale(view.zoom, view.zoom);
@@ -93,11 +84,7 @@ pub fn render_into(drawing: &Drawing, view: View, pixmap: &mut Pixmap) {
             let Some(path) = build_path(&item.paths) else {
                 continue;
             };
-            let mut paint = SkPaint::default();
-            let [r, g, b] = item.color;
-            let a = (item.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
-            paint.set_color_rgba8(r, g, b, a);
-            paint.anti_alias = true;
+            let paint = sk_paint(item);
             match item.paint {
                 Paint::Fill { even_odd } => {
                     let rule = if even_odd {
@@ -114,6 +101,17 @@ pub fn render_into(drawing: &Drawing, view: View, pixmap: &mut Pixmap) {
             }
         }
     }
+    Some(pixmap)
+}
+
+/// tiny-skia's anti-aliased paint in an item's colour and opacity.
+pub(crate) fn sk_paint(item: &Item) -> SkPaint<'static> {
+    let mut paint = SkPaint::default();
+    let [r, g, b] = item.color;
+    let a = (item.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
+    paint.set_color_rgba8(r, g, b, a);
+    paint.anti_alias = true;
+    paint
 }
 
 /// tiny-skia's stroke settings for ours.
@@ -148,7 +146,7 @@ pub fn to_rgb(pixmap: &Pixmap) -> image::RgbImage {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::drawing::{Item, Layer};
+    use crate::render::drawing::Layer;
 
     fn drawing(items: Vec<Item>) -> Drawing {
         Drawing {
@@ -163,14 +161,7 @@ mod tests {
     }
 
     fn item(paths: Vec<SubPath>, paint: Paint, opacity: f32) -> Item {
-        Item {
-            paths,
-            paint,
-            color: [0, 0, 0],
-            opacity,
-            window: None,
-            length: None,
-        }
+        Item::black(paths, paint, opacity)
     }
 
     fn square(x0: f32, y0: f32, x1: f32, y1: f32) -> SubPath {

@@ -668,15 +668,7 @@ mod tests {
     use crate::lines::fit::{fit, FitParams};
 
     fn scene(width: u32, height: u32) -> Scene {
-        Scene {
-            width,
-            height,
-            regions: vec![],
-            strokes: vec![],
-            dots: vec![],
-            solids: vec![],
-            tone: None,
-        }
+        Scene::empty(width, height)
     }
 
     fn detail_stroke(samples: Vec<Point>, closed: bool) -> Stroke {
