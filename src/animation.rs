@@ -38,7 +38,7 @@ use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
 use crate::render::lottie::{lottie_json, tgs, LottieTiming, TgsError};
 use crate::render::smil::{animated_svg, MorphPart, RepeatMode, Timing};
-use crate::render::styling::style_scene;
+use crate::render::styling::{portrait_style, style_scene};
 use crate::scene::Scene;
 use crate::stroke_morph::{lerp_scene, morph_scenes, Counts, RegionMotion, ScenePair};
 use crate::style::{BaseMode, Style};
@@ -443,6 +443,8 @@ impl Animation {
                 first_height: height,
             });
         }
+        // One pen for every frame: the first key's, as its portrait has it.
+        let style = &*portrait_style(&keys[0], style);
         let paper = rgb(style.paper.color);
         let ink = rgb(style.detail.color);
         let levels = LevelMap::new(paper, ink);

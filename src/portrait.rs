@@ -27,7 +27,7 @@ use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::hatch::Tone;
-use crate::render::styling::style_scene;
+use crate::render::styling::{portrait_style, style_scene};
 use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
 use crate::style::{BaseMode, Dots, Style};
 
@@ -136,7 +136,8 @@ impl Portrait {
     /// The styled drawing, photo pixels. Cost: [`scene`](Self::scene) and
     /// styling.
     pub fn drawing(&self, style: &Style) -> Drawing {
-        style_scene(&self.scene(style), style)
+        let scene = self.scene(style);
+        style_scene(&scene, &portrait_style(&scene, style))
     }
 
     /// The portrait as an SVG document at the photo's size.
@@ -689,7 +690,7 @@ pub fn portrait_drawing(
 ) -> (FlRec, Drawing) {
     let rec = styled_record(analysis, lod, style);
     let scene = portrait_scene(analysis, &rec, lod, style);
-    let drawing = style_scene(&scene, style);
+    let drawing = style_scene(&scene, &portrait_style(&scene, style));
     (rec, drawing)
 }
 

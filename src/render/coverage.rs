@@ -36,9 +36,11 @@ pub struct Coverage {
     acc: Vec<f32>,
     /// The rows touched since the last resolve, `lo..hi`.
     rows: (usize, usize),
-    /// The columns touched since the last resolve, `lo..hi`: past the
-    /// last, a row's running sum is its closed outlines' total, zero.
-    cols: (usize, usize),
+    /// Per row, the columns touched since the last resolve, `lo..hi`: past
+    /// the last, a row's running sum is its closed outlines' total, zero.
+    /// Per row, so a long diagonal line resolves the cells along it and
+    /// not the box it spans.
+    cols: Vec<(u32, u32)>,
 }
 
 impl Coverage {
@@ -49,7 +51,7 @@ impl Coverage {
             h,
             acc: vec![0.0; w * h],
             rows: (h, 0),
-            cols: (w, 0),
+            cols: vec![(w as u32, 0); h],
         }
     }
 
@@ -124,7 +126,7 @@ impl Coverage {
             if c >= self.w as f32 {
                 // The rest is right of the canvas: it covers nothing, but
                 // the sum past the touched columns is no longer zero.
-                self.cols.1 = self.w;
+                self.cols[row].1 = self.w as u32;
                 break;
             }
             let end = (c + 1.0).min(r);
@@ -142,16 +144,20 @@ impl Coverage {
         let base = row * self.w;
         if c < 0.0 {
             self.acc[base] += d;
-            self.cols.0 = 0;
-            self.cols.1 = self.cols.1.max(1);
+            let span = &mut self.cols[row];
+            *span = (0, span.1.max(1));
             return;
         }
         let ci = c as i32 as usize;
         if ci >= self.w {
-            self.cols.1 = self.w;
+            self.cols[row].1 = self.w as u32;
             return;
         }
-        self.cols = (self.cols.0.min(ci), self.cols.1.max((ci + 2).min(self.w)));
+        let span = &mut self.cols[row];
+        *span = (
+            span.0.min(ci as u32),
+            span.1.max((ci + 2).min(self.w) as u32),
+        );
         let f = (xm - c).clamp(0.0, 1.0);
         self.acc[base + ci] += d * (1.0 - f);
         if ci + 1 < self.w {
@@ -258,13 +264,13 @@ impl Coverage {
 
     /// Calls `f(pixel index, coverage)` for every pixel with coverage
     /// (`0..=1`, the winding number's size clamped to 1) and clears the
-    /// accumulator. Cost: O(the box of pixels touched).
+    /// accumulator. Cost: O(the span of pixels touched in each row).
     pub fn resolve(&mut self, mut f: impl FnMut(usize, f32)) {
         let (lo, hi) = self.rows;
-        let (left, right) = self.cols;
         for row in lo..hi.min(self.h) {
-            let start = row * self.w + left;
-            let cells = &mut self.acc[start..row * self.w + right.max(left)];
+            let (left, right) = std::mem::replace(&mut self.cols[row], (self.w as u32, 0));
+            let start = row * self.w + left as usize;
+            let cells = &mut self.acc[start..row * self.w + right.max(left) as usize];
             let mut sum = 0.0f32;
             for (x, a) in cells.iter_mut().enumerate() {
                 sum += *a;
@@ -276,15 +282,15 @@ impl Coverage {
             }
         }
         self.rows = (self.h, 0);
-        self.cols = (self.w, 0);
     }
 }
 
 /// Renders a drawing at its size (photo pixels, no view) into `pixmap`
 /// (opaque RGBA, the drawing's size), with `cov` as scratch (its size).
-/// Runs of items painted alike (colour, opacity, paint) are composited as
-/// one; even-odd fills go to tiny-skia. Cost: O(path length + the box each
-/// run spans).
+/// Opaque fills are composited one by one and opaque strokes one sub-path
+/// at a time; runs of translucent items painted alike (colour, opacity,
+/// paint) as one; even-odd fills go to tiny-skia. Cost: O(path length +
+/// the row spans each composite covers).
 pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) {
     let [r, g, b] = drawing.paper;
     pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
@@ -292,18 +298,40 @@ pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) 
     let mut i = 0;
     while i < items.len() {
         let first = items[i];
-        if let Paint::Fill { even_odd: true } = first.paint {
-            fill_even_odd(first, pixmap);
-            i += 1;
-            continue;
+        let opacity = first.opacity.clamp(0.0, 1.0);
+        match first.paint {
+            Paint::Fill { even_odd: true } => {
+                fill_even_odd(first, pixmap);
+                i += 1;
+            }
+            // Opaque strokes one sub-path at a time, as an SVG viewer
+            // paints them: where two cross inside a pixel, the clamped
+            // winding of both would count their overlap twice (a hatched
+            // frame came out 6 grey levels darker than its portrait).
+            Paint::Stroke { width, cap, join } if opacity >= 1.0 => {
+                let stroke = sk_stroke(width, cap, join);
+                for k in 0..first.paths.len() {
+                    add_stroke(&first.paths[k..k + 1], &stroke, cov);
+                    composite(cov, pixmap, first.color, opacity);
+                }
+                i += 1;
+            }
+            // An opaque fill by itself, for the same reason.
+            Paint::Fill { .. } if opacity >= 1.0 => {
+                add_item(first, cov);
+                composite(cov, pixmap, first.color, opacity);
+                i += 1;
+            }
+            _ => {
+                let mut j = i;
+                while j < items.len() && (j == i || runs_with(first, items[j])) {
+                    add_item(items[j], cov);
+                    j += 1;
+                }
+                composite(cov, pixmap, first.color, opacity);
+                i = j;
+            }
         }
-        let mut j = i;
-        while j < items.len() && (j == i || runs_with(first, items[j])) {
-            add_item(items[j], cov);
-            j += 1;
-        }
-        composite(cov, pixmap, first.color, first.opacity.clamp(0.0, 1.0));
-        i = j;
     }
 }
 
@@ -320,13 +348,14 @@ fn add_item(item: &Item, cov: &mut Coverage) {
     match item.paint {
         Paint::Fill { .. } => item.paths.iter().for_each(|sp| cov.sub_path(sp)),
         Paint::Stroke { width, cap, join } => {
-            let Some(path) = build_path(&item.paths) else {
-                return;
-            };
-            if let Some(outline) = path.stroke(&sk_stroke(width, cap, join), 1.0) {
-                cov.sk_path(&outline);
-            }
+            add_stroke(&item.paths, &sk_stroke(width, cap, join), cov)
         }
+    }
+}
+
+fn add_stroke(paths: &[SubPath], stroke: &tiny_skia::Stroke, cov: &mut Coverage) {
+    if let Some(outline) = build_path(paths).and_then(|p| p.stroke(stroke, 1.0)) {
+        cov.sk_path(&outline);
     }
 }
 
@@ -515,5 +544,42 @@ mod tests {
             ink(a),
             ink(b)
         );
+    }
+
+    #[test]
+    fn opaque_strokes_that_overlap_in_a_pixel_are_painted_one_after_the_other() {
+        use crate::render::drawing::{Layer, LineCap, LineJoin};
+        // Two 1 px lines on the same centre line, each half over rows 14
+        // and 15: an SVG viewer paints the second over the first, half of
+        // what is left (255 → 128 → 64); a clamped winding would give 0.
+        let stroke = Paint::Stroke {
+            width: 1.0,
+            cap: LineCap::Butt,
+            join: LineJoin::Miter,
+        };
+        let line = || SubPath::from_points(&[[2.0, 15.0], [30.0, 15.0]], false).unwrap();
+        for items in [
+            vec![Item::black(vec![line(), line()], stroke, 1.0)],
+            vec![
+                Item::black(vec![line()], stroke, 1.0),
+                Item::black(vec![line()], stroke, 1.0),
+            ],
+        ] {
+            let d = Drawing {
+                width: 32,
+                height: 30,
+                paper: [255, 255, 255],
+                layers: vec![Layer {
+                    id: "t".into(),
+                    items,
+                }],
+            };
+            let mut p = Pixmap::new(32, 30).unwrap();
+            render_frame(&d, &mut p, &mut Coverage::new(32, 30));
+            for y in [14, 15] {
+                let v = p.data()[4 * (y * 32 + 16)] as i32;
+                assert!((v - 64).abs() <= 1, "row {y}: {v}");
+            }
+        }
     }
 }

@@ -3,12 +3,14 @@
 //! lines, jitter), so the SVG and raster outputs, which both draw the
 //! result, cannot disagree about them.
 
+use std::borrow::Cow;
+
 use lyon::algorithms::hatching::{HatchSegment, Hatcher, HatchingOptions, RegularHatchingPattern};
 use lyon::math::{point, Angle};
 use lyon::path::Path as LyonPath;
 
 use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPath};
-use super::hatch::{hatch, HatchParams};
+use super::hatch::{hatch, HatchParams, HATCH_FACE, MIN_WIDTH};
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
 use crate::scene::{Region, Scene, Stroke};
@@ -516,6 +518,37 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
         window: None,
         length: None,
     })
+}
+
+/// `style` as a portrait of `scene` (or an animation whose first key it
+/// is) draws it: a hatched style's pen made finer for a small face (see
+/// [`pen_for_face`]), otherwise the style as written. Apply it once, to
+/// the style of a whole animation, so every frame draws with one pen.
+pub fn portrait_style<'a>(scene: &Scene, style: &'a Style) -> Cow<'a, Style> {
+    match pen_for_face(scene, style) {
+        Some(s) => Cow::Owned(s),
+        None => Cow::Borrowed(style),
+    }
+}
+
+/// A hatched style's pen for a small face: the line layer's and the detail
+/// strokes' widths scaled by the face's size against [`HATCH_FACE`], as
+/// the hatching is, but never below [`MIN_WIDTH`] (or the style's own
+/// width, if thinner). An outline drawn with the pen of a large face would
+/// cover a small one in ink that tells nothing of its tone. `None` when the
+/// style keeps its widths (it does not hatch, or the face is large).
+fn pen_for_face(scene: &Scene, style: &Style) -> Option<Style> {
+    let tone = scene.tone.as_ref().filter(|_| style.hatch.draw)?;
+    let f = tone.face_width / HATCH_FACE;
+    if !(f > 0.0 && f < 1.0) {
+        return None;
+    }
+    let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
+    let mut s = style.clone();
+    s.lines.width_min = scale(s.lines.width_min);
+    s.lines.width_max = scale(s.lines.width_max);
+    s.detail.width = scale(s.detail.width);
+    Some(s)
 }
 
 /// The hatching a style asks for (a line shorter than twice its width is
@@ -1075,5 +1108,37 @@ mod tests {
         assert_eq!(items.len(), 2);
         assert_eq!(items[0], item.clone());
         assert!(along(&items[1].paths, 120.0));
+    }
+
+    #[test]
+    fn a_hatched_style_draws_a_small_face_with_a_finer_pen() {
+        let style = crate::style::builtin("pen-and-ink").unwrap();
+        let with_face = |face_width: f32| {
+            let mut s = scene(100, 100);
+            s.tone = Some(crate::render::hatch::Tone {
+                map: crate::raster::GrayF::new(1, 1),
+                unit: 100.0,
+                face_width,
+            });
+            s
+        };
+        // A face half the reference width: widths halved, none below
+        // MIN_WIDTH unless the style's own is thinner.
+        let small = pen_for_face(&with_face(HATCH_FACE / 2.0), &style).unwrap();
+        assert_eq!(
+            small.lines.width_max,
+            (style.lines.width_max / 2.0).max(MIN_WIDTH)
+        );
+        assert_eq!(small.lines.width_min, style.lines.width_min.min(MIN_WIDTH));
+        assert_eq!(
+            small.detail.width,
+            (style.detail.width / 2.0).max(MIN_WIDTH)
+        );
+        assert!(small.lines.width_max < style.lines.width_max);
+        // A large face, no tone, or a style that does not hatch: as written.
+        assert!(pen_for_face(&with_face(2.0 * HATCH_FACE), &style).is_none());
+        assert!(pen_for_face(&scene(100, 100), &style).is_none());
+        let line_art = crate::style::builtin("line-drawing").unwrap();
+        assert!(pen_for_face(&with_face(HATCH_FACE / 2.0), &line_art).is_none());
     }
 }
