@@ -1087,6 +1087,39 @@ mod tests {
     }
 
     #[test]
+    fn every_frame_draws_with_the_pen_of_the_first_keys_portrait() {
+        // Pen-and-ink keys with a face 100 px wide, their tone all paper (no
+        // hatching): the portrait draws the strokes with a finer pen, and
+        // so must the animation's end frames.
+        let style = crate::style::builtin("pen-and-ink").unwrap();
+        let small = |mut s: Scene| {
+            s.tone = Some(crate::render::hatch::Tone {
+                map: GrayF::from_fn(1, 1, |_, _| 1.0),
+                unit: 60.0,
+                face_width: 100.0,
+            });
+            s
+        };
+        let keys = vec![small(line_at(10.5)), small(line_at(20.5))];
+        let anim = Animation::new(keys.clone(), &style, opts(4, RepeatMode::Once)).unwrap();
+        let pixels = |d: &Drawing| {
+            let mut c = Canvas::new(60, 40).unwrap();
+            render_frame(d, &mut c.pixmap, &mut c.cov);
+            c.pixmap.data().to_vec()
+        };
+        let frame = |i| {
+            let mut c = Canvas::new(60, 40).unwrap();
+            anim.draw(i, &mut c);
+            c.pixmap.data().to_vec()
+        };
+        let portrait = |k: &Scene| pixels(&crate::render::styling::style_portrait(k, &style));
+        assert_eq!(frame(0), portrait(&keys[0]));
+        assert_eq!(frame(4), portrait(&keys[1]));
+        // The style's own pen draws the key differently.
+        assert_ne!(frame(0), pixels(&style_scene(&keys[0], &style)));
+    }
+
+    #[test]
     fn gif_frames_are_the_rendered_frames() {
         let style = Style::default();
         let keys = vec![line_at(10.5), line_at(30.5)];

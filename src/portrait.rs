@@ -27,7 +27,7 @@ use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::hatch::Tone;
-use crate::render::styling::{portrait_style, style_scene};
+use crate::render::styling::style_portrait;
 use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
 use crate::style::{BaseMode, Dots, Style};
 
@@ -137,7 +137,7 @@ impl Portrait {
     /// styling.
     pub fn drawing(&self, style: &Style) -> Drawing {
         let scene = self.scene(style);
-        style_scene(&scene, &portrait_style(&scene, style))
+        style_portrait(&scene, style)
     }
 
     /// The portrait as an SVG document at the photo's size.
@@ -690,7 +690,7 @@ pub fn portrait_drawing(
 ) -> (FlRec, Drawing) {
     let rec = styled_record(analysis, lod, style);
     let scene = portrait_scene(analysis, &rec, lod, style);
-    let drawing = style_scene(&scene, &portrait_style(&scene, style));
+    let drawing = style_portrait(&scene, style);
     (rec, drawing)
 }
 

@@ -42,6 +42,24 @@ pub struct Stroke {
     pub weight: f32,
 }
 
+#[cfg(test)]
+impl Stroke {
+    /// A detail stroke of the left eye's window through `samples`, fitted
+    /// with the default parameters, its length the sample count: for tests.
+    pub(crate) fn detail(samples: Vec<Point>, closed: bool) -> Stroke {
+        Stroke {
+            window: Some(WindowName::LE),
+            length: samples.len() as f32,
+            closed,
+            fit: fit(&samples, closed, &FitParams::default()),
+            samples,
+            strength: None,
+            free_ends: [true; 2],
+            weight: 1.0,
+        }
+    }
+}
+
 /// A dot (freckle), photo pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneDot {

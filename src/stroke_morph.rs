@@ -496,23 +496,6 @@ mod tests {
     use super::*;
     use crate::face::WindowName;
 
-    fn scene(width: u32, height: u32) -> Scene {
-        Scene::empty(width, height)
-    }
-
-    fn stroke(samples: Vec<Point>, closed: bool) -> Stroke {
-        Stroke {
-            window: Some(WindowName::LE),
-            length: samples.len() as f32,
-            closed,
-            fit: fit(&samples, closed, &FitParams::default()),
-            samples,
-            strength: None,
-            free_ends: [true; 2],
-            weight: 1.0,
-        }
-    }
-
     fn region(samples: Vec<Point>) -> Region {
         Region {
             hole: false,
@@ -575,8 +558,9 @@ mod tests {
 
     #[test]
     fn ink_raster_marks_the_pixel_of_every_sample() {
-        let mut s = scene(10, 8);
-        s.strokes.push(stroke(vec![[1.2, 1.9], [2.99, 1.0]], false));
+        let mut s = Scene::empty(10, 8);
+        s.strokes
+            .push(Stroke::detail(vec![[1.2, 1.9], [2.99, 1.0]], false));
         s.regions
             .push(region(vec![[5.0, 5.0], [6.5, 5.0], [6.0, 6.5]]));
         s.dots.push(SceneDot {
@@ -670,11 +654,11 @@ mod tests {
         // piece wraps round past sample 0.
         let n = 40;
         let ring = circle([30.5, 30.5], 10.0, n, 0.5);
-        let mut a = scene(60, 60);
-        a.strokes.push(stroke(ring.clone(), true));
-        let mut b = scene(60, 60);
-        b.strokes.push(stroke(column(15, 15, 44), false));
-        b.strokes.push(stroke(column(45, 15, 44), false));
+        let mut a = Scene::empty(60, 60);
+        a.strokes.push(Stroke::detail(ring.clone(), true));
+        let mut b = Scene::empty(60, 60);
+        b.strokes.push(Stroke::detail(column(15, 15, 44), false));
+        b.strokes.push(Stroke::detail(column(45, 15, 44), false));
         let pair = morph(&a, &b, RegionMotion::Fade);
         assert_eq!(pair.from_a.strokes, 2);
         let left: Vec<usize> = (10..30).collect();
@@ -714,11 +698,11 @@ mod tests {
         // line: alone in its piece, it travels as a dot.
         let mut samples = row(10, 5, 19);
         samples.push([20.5, 11.5]);
-        let mut a = scene(40, 30);
-        a.strokes.push(stroke(samples.clone(), false));
-        let mut b = scene(40, 30);
-        b.strokes.push(stroke(row(5, 0, 30), false));
-        b.strokes.push(stroke(row(16, 0, 30), false));
+        let mut a = Scene::empty(40, 30);
+        a.strokes.push(Stroke::detail(samples.clone(), false));
+        let mut b = Scene::empty(40, 30);
+        b.strokes.push(Stroke::detail(row(5, 0, 30), false));
+        b.strokes.push(Stroke::detail(row(16, 0, 30), false));
         let pair = morph(&a, &b, RegionMotion::Fade);
         assert_eq!(pair.from_a.strokes, 1);
         assert_eq!(pair.from_a.dots, 1);
@@ -746,16 +730,16 @@ mod tests {
     fn one_sample_pieces_of_an_outline_are_dropped() {
         let mut samples = row(10, 5, 19);
         samples.push([20.5, 11.5]);
-        let mut a = scene(40, 30);
+        let mut a = Scene::empty(40, 30);
         a.regions.push(Region {
             hole: true,
             closed: false,
             fit: fit(&samples, false, &FitParams::default()),
             samples: samples.clone(),
         });
-        let mut b = scene(40, 30);
-        b.strokes.push(stroke(row(5, 0, 30), false));
-        b.strokes.push(stroke(row(16, 0, 30), false));
+        let mut b = Scene::empty(40, 30);
+        b.strokes.push(Stroke::detail(row(5, 0, 30), false));
+        b.strokes.push(Stroke::detail(row(16, 0, 30), false));
         let pair = morph(&a, &b, RegionMotion::Move);
         assert_eq!(pair.from_a.regions, 1);
         assert_eq!(pair.from_a.dots, 0);
@@ -781,13 +765,13 @@ mod tests {
         // A stroke whose fit was made for other samples cannot be refitted
         // to its moved ones: its curve stays where it is, its samples move.
         let samples = row(10, 5, 24);
-        let mut s = stroke(samples.clone(), false);
+        let mut s = Stroke::detail(samples.clone(), false);
         s.fit = fit(&samples[..15], false, &FitParams::default());
         assert!(refit(&samples, &s.fit.structure).is_empty());
-        let mut a = scene(40, 30);
+        let mut a = Scene::empty(40, 30);
         a.strokes.push(s.clone());
-        let mut b = scene(40, 30);
-        b.strokes.push(stroke(row(5, 0, 30), false));
+        let mut b = Scene::empty(40, 30);
+        b.strokes.push(Stroke::detail(row(5, 0, 30), false));
         let pair = morph(&a, &b, RegionMotion::Fade);
         assert_eq!(pair.from_a.strokes, 1);
         assert_eq!(pair.start.strokes[0], s);
@@ -836,9 +820,9 @@ mod tests {
         // one's nearest ink runs along the other without a jump; the loop,
         // in both, is its own nearest ink.
         let ring = circle([30.5, 45.0], 8.0, 200, 0.0);
-        let mut a = scene(80, 60);
-        a.strokes.push(stroke(row(20, 10, 40), false));
-        a.strokes.push(stroke(ring.clone(), true));
+        let mut a = Scene::empty(80, 60);
+        a.strokes.push(Stroke::detail(row(20, 10, 40), false));
+        a.strokes.push(Stroke::detail(ring.clone(), true));
         a.dots.push(SceneDot {
             window: Some(WindowName::RE),
             at: [70.5, 45.5],
@@ -846,9 +830,9 @@ mod tests {
         });
         a.regions.push(region(square(62, 10, 10)));
         a.solids.push(region(square(4, 48, 6)));
-        let mut b = scene(80, 60);
-        b.strokes.push(stroke(row(24, 8, 44), false));
-        b.strokes.push(stroke(ring, true));
+        let mut b = Scene::empty(80, 60);
+        b.strokes.push(Stroke::detail(row(24, 8, 44), false));
+        b.strokes.push(Stroke::detail(ring, true));
         b.dots.push(SceneDot {
             window: Some(WindowName::RE),
             at: [72.5, 47.5],
@@ -946,31 +930,31 @@ mod tests {
                 assert!(near(m[k], mean(x[k], y[k]), 1e-4), "{what} at 1/2");
             }
         };
+        // A chain's samples and its fit's points, at start, end, 1/2 and 1.
+        let chain = |c: [(&[Point], &Fit); 4], what: &str| {
+            check(c[0].0, c[1].0, c[2].0, c[3].0, what);
+            let [x, y, m, l] = c.map(|(_, f)| pts(f));
+            check(&x, &y, &m, &l, &format!("{what} fit"));
+        };
         for i in 0..s.strokes.len() {
-            let (x, y) = (&s.strokes[i], &e.strokes[i]);
-            let (m, l) = (&mid.strokes[i], &last.strokes[i]);
-            check(&x.samples, &y.samples, &m.samples, &l.samples, "samples");
-            check(
-                &pts(&x.fit),
-                &pts(&y.fit),
-                &pts(&m.fit),
-                &pts(&l.fit),
-                "fit",
-            );
-            assert_eq!(l.fit.structure, y.fit.structure);
-            assert_eq!(l.weight, y.weight);
+            let four = [
+                &s.strokes[i],
+                &e.strokes[i],
+                &mid.strokes[i],
+                &last.strokes[i],
+            ];
+            chain(four.map(|c| (&c.samples[..], &c.fit)), "stroke");
+            assert_eq!(four[3].fit.structure, four[1].fit.structure);
+            assert_eq!(four[3].weight, four[1].weight);
         }
         for i in 0..s.regions.len() {
-            let (x, y) = (&s.regions[i], &e.regions[i]);
-            let (m, l) = (&mid.regions[i], &last.regions[i]);
-            check(&x.samples, &y.samples, &m.samples, &l.samples, "region");
-            check(
-                &pts(&x.fit),
-                &pts(&y.fit),
-                &pts(&m.fit),
-                &pts(&l.fit),
-                "region fit",
-            );
+            let four = [
+                &s.regions[i],
+                &e.regions[i],
+                &mid.regions[i],
+                &last.regions[i],
+            ];
+            chain(four.map(|c| (&c.samples[..], &c.fit)), "region");
         }
         let at = |d: &[SceneDot]| d.iter().map(|d| d.at).collect::<Vec<_>>();
         check(
@@ -985,12 +969,12 @@ mod tests {
 
     #[test]
     fn line_layer_strokes_hand_their_weight_over() {
-        let mut a = scene(60, 60);
-        let mut la = stroke(circle([30.5, 30.5], 10.0, 60, 0.0), true);
+        let mut a = Scene::empty(60, 60);
+        let mut la = Stroke::detail(circle([30.5, 30.5], 10.0, 60, 0.0), true);
         la.strength = Some(vec![0.5; 60]);
         a.strokes.push(la);
-        let mut b = scene(60, 60);
-        let mut lb = stroke(circle([30.5, 30.5], 12.0, 72, 0.0), true);
+        let mut b = Scene::empty(60, 60);
+        let mut lb = Stroke::detail(circle([30.5, 30.5], 12.0, 72, 0.0), true);
         lb.strength = Some(vec![0.8; 72]);
         b.strokes.push(lb);
         let pair = morph(&a, &b, RegionMotion::Fade);
@@ -1018,7 +1002,7 @@ mod tests {
     #[test]
     fn portraits_must_match_in_size_and_have_ink() {
         let (a, b) = two_portraits();
-        let small = scene(40, 60);
+        let small = Scene::empty(40, 60);
         let p = FitParams::default();
         let f = RegionMotion::Fade;
         assert!(matches!(
@@ -1030,7 +1014,7 @@ mod tests {
                 b_height: 60
             })
         ));
-        let empty = scene(80, 60);
+        let empty = Scene::empty(80, 60);
         assert!(matches!(
             morph_scenes(&a, &empty, Metric::L2, &p, f),
             Err(MorphError::NoInkB)

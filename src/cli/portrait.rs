@@ -12,7 +12,7 @@ use linemorph::render::html::viewer_html;
 use linemorph::render::paint::{render_drawing, to_rgb};
 use linemorph::render::pdf::{drawing_pdf, PageSetup};
 use linemorph::render::plotter::{plot, Order, Paper};
-use linemorph::render::styling::{portrait_style, style_scene};
+use linemorph::render::styling::{style_portrait, style_scene};
 use linemorph::render::svg::{gzip, to_svg, to_svg_at};
 use linemorph::render::{render_two_tone, View};
 use linemorph::scene::Scene;
@@ -272,7 +272,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let bytes = match &paper {
         Some(paper) => plotter_bytes(&scene, &style, paper, &a),
         None => {
-            let drawing = style_scene(&scene, &portrait_style(&scene, &style));
+            let drawing = style_portrait(&scene, &style);
             let two_tone = a.no_details.then_some(&analysis.two_tone);
             drawing_bytes(&a, kind, &drawing, view, two_tone, thresholds, page)?
         }

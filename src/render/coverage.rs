@@ -407,6 +407,19 @@ fn floor(x: f32) -> f32 {
 mod tests {
     use super::*;
 
+    /// A drawing of one layer on white paper.
+    fn drawing(width: u32, height: u32, items: Vec<Item>) -> Drawing {
+        Drawing {
+            width,
+            height,
+            paper: [255, 255, 255],
+            layers: vec![crate::render::drawing::Layer {
+                id: "t".into(),
+                items,
+            }],
+        }
+    }
+
     /// The coverage of every pixel after adding `paths` as fills.
     fn coverage(w: usize, h: usize, paths: &[SubPath]) -> Vec<f32> {
         let mut cov = Coverage::new(w, h);
@@ -488,7 +501,7 @@ mod tests {
 
     #[test]
     fn a_frame_matches_tiny_skia_and_composites_opacity() {
-        use crate::render::drawing::{Layer, LineCap, LineJoin};
+        use crate::render::drawing::{LineCap, LineJoin};
         let item = Item::black;
         let stroke = Paint::Stroke {
             width: 2.0,
@@ -496,27 +509,23 @@ mod tests {
             join: LineJoin::Round,
         };
         let line = SubPath::from_points(&[[4.0, 5.0], [30.0, 21.0]], false).unwrap();
-        let drawing = Drawing {
-            width: 40,
-            height: 30,
-            paper: [255, 255, 255],
-            layers: vec![Layer {
-                id: "t".into(),
-                items: vec![
-                    item(
-                        vec![rect(2.0, 2.0, 12.0, 12.0)],
-                        Paint::Fill { even_odd: false },
-                        0.5,
-                    ),
-                    item(vec![line], stroke, 1.0),
-                    item(
-                        vec![rect(20.0, 2.0, 36.0, 12.0), rect(24.0, 5.0, 30.0, 9.0)],
-                        Paint::Fill { even_odd: true },
-                        1.0,
-                    ),
-                ],
-            }],
-        };
+        let drawing = drawing(
+            40,
+            30,
+            vec![
+                item(
+                    vec![rect(2.0, 2.0, 12.0, 12.0)],
+                    Paint::Fill { even_odd: false },
+                    0.5,
+                ),
+                item(vec![line], stroke, 1.0),
+                item(
+                    vec![rect(20.0, 2.0, 36.0, 12.0), rect(24.0, 5.0, 30.0, 9.0)],
+                    Paint::Fill { even_odd: true },
+                    1.0,
+                ),
+            ],
+        );
         let mut ours = Pixmap::new(40, 30).unwrap();
         render_frame(&drawing, &mut ours, &mut Coverage::new(40, 30));
         let theirs =
@@ -548,7 +557,7 @@ mod tests {
 
     #[test]
     fn opaque_strokes_that_overlap_in_a_pixel_are_painted_one_after_the_other() {
-        use crate::render::drawing::{Layer, LineCap, LineJoin};
+        use crate::render::drawing::{LineCap, LineJoin};
         // Two 1 px lines on the same centre line, each half over rows 14
         // and 15: an SVG viewer paints the second over the first, half of
         // what is left (255 → 128 → 64); a clamped winding would give 0.
@@ -565,15 +574,7 @@ mod tests {
                 Item::black(vec![line()], stroke, 1.0),
             ],
         ] {
-            let d = Drawing {
-                width: 32,
-                height: 30,
-                paper: [255, 255, 255],
-                layers: vec![Layer {
-                    id: "t".into(),
-                    items,
-                }],
-            };
+            let d = drawing(32, 30, items);
             let mut p = Pixmap::new(32, 30).unwrap();
             render_frame(&d, &mut p, &mut Coverage::new(32, 30));
             for y in [14, 15] {

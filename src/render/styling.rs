@@ -531,6 +531,11 @@ pub fn portrait_style<'a>(scene: &Scene, style: &'a Style) -> Cow<'a, Style> {
     }
 }
 
+/// A scene styled as a portrait: [`style_scene`] with [`portrait_style`].
+pub fn style_portrait(scene: &Scene, style: &Style) -> Drawing {
+    style_scene(scene, &portrait_style(scene, style))
+}
+
 /// A hatched style's pen for a small face: the line layer's and the detail
 /// strokes' widths scaled by the face's size against [`HATCH_FACE`], as
 /// the hatching is, but never below [`MIN_WIDTH`] (or the style's own
@@ -700,23 +705,6 @@ mod tests {
     use super::*;
     use crate::lines::fit::{fit, FitParams};
 
-    fn scene(width: u32, height: u32) -> Scene {
-        Scene::empty(width, height)
-    }
-
-    fn detail_stroke(samples: Vec<Point>, closed: bool) -> Stroke {
-        Stroke {
-            window: Some(WindowName::LE),
-            length: 0.0,
-            closed,
-            fit: fit(&samples, closed, &FitParams::default()),
-            samples,
-            strength: None,
-            free_ends: [true; 2],
-            weight: 1.0,
-        }
-    }
-
     /// A wave, so the fit has several segments.
     fn wave() -> Vec<Point> {
         (0..=80)
@@ -841,8 +829,8 @@ mod tests {
             assert!(w.iter().all(|&v| close(v, 2.0, 1e-4)), "{free:?}: {w:?}");
         }
         // A style without taper strokes the centre line at the detail width.
-        let mut s = scene(100, 100);
-        s.strokes.push(detail_stroke(wave(), false));
+        let mut s = Scene::empty(100, 100);
+        s.strokes.push(Stroke::detail(wave(), false));
         let mut style = Style::default();
         style.detail.width = 1.7;
         let d = style_scene(&s, &style);
@@ -863,15 +851,15 @@ mod tests {
 
     #[test]
     fn style_taper_fills_open_strokes_and_strokes_closed_ones() {
-        let mut s = scene(100, 100);
-        s.strokes.push(detail_stroke(wave(), false));
+        let mut s = Scene::empty(100, 100);
+        s.strokes.push(Stroke::detail(wave(), false));
         let ring: Vec<Point> = (0..40)
             .map(|i| {
                 let a = i as f32 / 40.0 * std::f32::consts::TAU;
                 [50.0 + 10.0 * a.cos(), 50.0 + 10.0 * a.sin()]
             })
             .collect();
-        s.strokes.push(detail_stroke(ring, true));
+        s.strokes.push(Stroke::detail(ring, true));
         let mut style = Style::default();
         style.detail.taper = 0.3;
         style.detail.width = 3.0;
@@ -902,7 +890,7 @@ mod tests {
 
     #[test]
     fn no_jitter_leaves_the_geometry_unchanged() {
-        let c = detail_stroke(wave(), false).fit.segments;
+        let c = Stroke::detail(wave(), false).fit.segments;
         let mut rng = SplitMix(42);
         assert_eq!(jittered(&c, 0.0, &mut rng), c);
         // No numbers are drawn either, so later strokes' wobble is as it was.
@@ -911,7 +899,7 @@ mod tests {
 
     #[test]
     fn jitter_moves_points_by_at_most_its_amplitude_and_keeps_the_chain() {
-        let c = detail_stroke(wave(), false).fit.segments;
+        let c = Stroke::detail(wave(), false).fit.segments;
         assert!(c.len() >= 2, "the wave needs several segments");
         let j = jittered(&c, 0.8, &mut SplitMix(3));
         assert_eq!(j.len(), c.len());
@@ -928,9 +916,9 @@ mod tests {
 
     #[test]
     fn jitter_is_the_same_for_a_seed_and_differs_for_another() {
-        let mut s = scene(100, 100);
-        s.strokes.push(detail_stroke(wave(), false));
-        s.strokes.push(detail_stroke(
+        let mut s = Scene::empty(100, 100);
+        s.strokes.push(Stroke::detail(wave(), false));
+        s.strokes.push(Stroke::detail(
             wave().iter().map(|p| [p[0], p[1] - 20.0]).collect(),
             false,
         ));
@@ -1068,7 +1056,7 @@ mod tests {
 
     #[test]
     fn base_hatch_is_drawn_as_the_style_says() {
-        let mut s = scene(60, 60);
+        let mut s = Scene::empty(60, 60);
         s.regions.push(region(square(10.0, 10.0, 40.0), false));
         let mut style = Style::default();
         style.base.mode = BaseMode::Hatch;
@@ -1114,7 +1102,7 @@ mod tests {
     fn a_hatched_style_draws_a_small_face_with_a_finer_pen() {
         let style = crate::style::builtin("pen-and-ink").unwrap();
         let with_face = |face_width: f32| {
-            let mut s = scene(100, 100);
+            let mut s = Scene::empty(100, 100);
             s.tone = Some(crate::render::hatch::Tone {
                 map: crate::raster::GrayF::new(1, 1),
                 unit: 100.0,
@@ -1137,7 +1125,7 @@ mod tests {
         assert!(small.lines.width_max < style.lines.width_max);
         // A large face, no tone, or a style that does not hatch: as written.
         assert!(pen_for_face(&with_face(2.0 * HATCH_FACE), &style).is_none());
-        assert!(pen_for_face(&scene(100, 100), &style).is_none());
+        assert!(pen_for_face(&Scene::empty(100, 100), &style).is_none());
         let line_art = crate::style::builtin("line-drawing").unwrap();
         assert!(pen_for_face(&with_face(HATCH_FACE / 2.0), &line_art).is_none());
     }
