@@ -24,9 +24,14 @@ pub(crate) fn build_path(paths: &[SubPath]) -> Option<tiny_skia::Path> {
 }
 
 /// Outputs of at most this many pixels are drawn at twice their size and
-/// reduced (16 Mpx: a 64 MB canvas at twice the size); larger ones at their
-/// size.
+/// reduced (16 Mpx: 64 MB of canvas at twice the size, in bands); larger
+/// ones at their size.
 const SUPERSAMPLED_PIXELS: u64 = 16 << 20;
+
+/// A portrait is drawn in this many bands of rows, in parallel. A fixed
+/// number, so the picture is the same for any number of threads; each band
+/// walks every path again, so few.
+const BANDS: usize = 4;
 
 /// Renders the `view` of a drawing (a region in photo pixels and a zoom),
 /// for a portrait: drawn at twice the size and each 2×2 block averaged, so
@@ -34,39 +39,50 @@ const SUPERSAMPLED_PIXELS: u64 = 16 << 20;
 /// gives a line under a pixel wide a third less ink and some wider ones
 /// more, where librsvg and Chromium give what the geometry says, and
 /// hatching's tone is nothing but that coverage); outputs over 16 Mpx are
-/// drawn at their size. `None` when the output would be too large for
-/// tiny-skia. Cost: O(4 × output pixels + path segments).
+/// drawn at their size. The rows are drawn in [`BANDS`] bands on the rayon
+/// pool. `None` when the output would be too large for tiny-skia. Cost:
+/// O(4 × output pixels + bands × path segments); memory 4 bytes per
+/// output pixel and 16 per pixel of the bands being drawn.
 pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
+    use rayon::prelude::*;
     let (w, h) = view.output_size();
     if w as u64 * h as u64 > SUPERSAMPLED_PIXELS {
         return render_at_size(drawing, view);
     }
-    let big = render_at_size(
-        drawing,
-        View {
-            zoom: 2.0 * view.zoom,
-            ..view
-        },
-    )?;
     let mut out = Pixmap::new(w, h)?;
-    let (src, bw) = (big.data(), big.width() as usize);
-    let dst = out.data_mut();
-    for y in 0..h as usize {
-        for x in 0..w as usize {
-            for c in 0..4 {
-                let at = |dx: usize, dy: usize| {
-                    let (sx, sy) = (
-                        (2 * x + dx).min(bw - 1),
-                        (2 * y + dy).min(big.height() as usize - 1),
-                    );
-                    src[(sy * bw + sx) * 4 + c] as u32
-                };
-                let sum = at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1);
-                dst[(y * w as usize + x) * 4 + c] = ((sum + 2) / 4) as u8;
+    let (w, h) = (w as usize, h as usize);
+    let rows = h.div_ceil(BANDS);
+    let zoom = 2.0 * view.zoom;
+    let drawn = out
+        .data_mut()
+        .par_chunks_mut(rows * w * 4)
+        .enumerate()
+        .map(|(i, dst)| {
+            let band_h = dst.len() / (w * 4);
+            let mut big = Pixmap::new(2 * w as u32, 2 * band_h as u32)?;
+            let transform = Transform::from_translate(-view.x, -view.y)
+                .post_scale(zoom, zoom)
+                .post_translate(0.0, -2.0 * (i * rows) as f32);
+            paint_items(drawing, &mut big.as_mut(), transform);
+            let src = big.data();
+            let row = 2 * w * 4;
+            for (y, out_row) in dst.chunks_exact_mut(w * 4).enumerate() {
+                let (top, bottom) = (&src[2 * y * row..][..row], &src[(2 * y + 1) * row..][..row]);
+                for (x, px) in out_row.chunks_exact_mut(4).enumerate() {
+                    for (c, v) in px.iter_mut().enumerate() {
+                        let k = 8 * x + c;
+                        let sum = top[k] as u32
+                            + top[k + 4] as u32
+                            + bottom[k] as u32
+                            + bottom[k + 4] as u32;
+                        *v = ((sum + 2) / 4) as u8;
+                    }
+                }
             }
-        }
-    }
-    Some(out)
+            Some(())
+        })
+        .collect::<Option<Vec<()>>>();
+    drawn.map(|_| out)
 }
 
 /// Renders the `view` of a drawing at its size, one sample per pixel as
@@ -76,9 +92,16 @@ pub fn render_drawing(drawing: &Drawing, view: View) -> Option<Pixmap> {
 pub fn render_at_size(drawing: &Drawing, view: View) -> Option<Pixmap> {
     let (w, h) = view.output_size();
     let mut pixmap = Pixmap::new(w, h)?;
-    let [r, g, b] = drawing.paper;
-    pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
     let transform = Transform::from_translate(-view.x, -view.y).post_scale(view.zoom, view.zoom);
+    paint_items(drawing, &mut pixmap.as_mut(), transform);
+    Some(pixmap)
+}
+
+/// Paints the paper, then every item of the drawing by `transform`, over
+/// `target`.
+fn paint_items(drawing: &Drawing, target: &mut tiny_skia::PixmapMut, transform: Transform) {
+    let [r, g, b] = drawing.paper;
+    target.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
     for layer in &drawing.layers {
         for item in &layer.items {
             let Some(path) = build_path(&item.paths) else {
@@ -92,16 +115,15 @@ pub fn render_at_size(drawing: &Drawing, view: View) -> Option<Pixmap> {
                     } else {
                         FillRule::Winding
                     };
-                    pixmap.fill_path(&path, &paint, rule, transform, None);
+                    target.fill_path(&path, &paint, rule, transform, None);
                 }
                 Paint::Stroke { width, cap, join } => {
                     let stroke = sk_stroke(width, cap, join);
-                    pixmap.stroke_path(&path, &paint, &stroke, transform, None);
+                    target.stroke_path(&path, &paint, &stroke, transform, None);
                 }
             }
         }
     }
-    Some(pixmap)
 }
 
 /// tiny-skia's anti-aliased paint in an item's colour and opacity.
@@ -248,5 +270,32 @@ mod tests {
         assert_eq!(luma(&img, 20, 9), 0);
         assert_eq!(luma(&img, 20, 10), 0);
         assert_eq!(luma(&img, 20, 7), 240);
+    }
+
+    #[test]
+    fn the_bands_give_one_picture_for_any_number_of_threads() {
+        // A round-capped diagonal across every band of a 40 × 30 portrait.
+        let stroke = Paint::Stroke {
+            width: 1.3,
+            cap: LineCap::Round,
+            join: LineJoin::Round,
+        };
+        let line = SubPath::from_points(&[[3.0, 1.5], [37.0, 28.7]], false).unwrap();
+        let d = drawing(vec![item(vec![line], stroke, 1.0)]);
+        let with = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| render_drawing(&d, View::whole(40, 30)).unwrap())
+        };
+        let one = with(1);
+        assert!(one.data() == with(3).data());
+        // The line is whole across the band edges (rows 8, 16 and 24).
+        let img = to_rgb(&one);
+        for y in [7, 8, 15, 16, 23, 24] {
+            let darkest = (0..40).map(|x| luma(&img, x, y)).min().unwrap();
+            assert!(darkest < 100, "row {y}: {darkest}");
+        }
     }
 }
