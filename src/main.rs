@@ -65,6 +65,13 @@ fn clap_message(e: &clap::Error) -> String {
     one_line(&msg)
 }
 
+/// Prints a line on stderr, which may be closed: losing the line is better
+/// than a panic while reporting.
+fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
 fn main() {
     // A panic is a bug, but the user still gets one line and exit code 1.
     // The hook only records it: a panic the library catches itself (one
@@ -93,19 +100,25 @@ fn main() {
             return;
         }
         Err(e) => {
-            eprintln!("linemorph: {} (see linemorph --help)", clap_message(&e));
+            say(&format!(
+                "linemorph: {} (see linemorph --help)",
+                clap_message(&e)
+            ));
             std::process::exit(2);
         }
     };
     match panic::catch_unwind(panic::AssertUnwindSafe(|| args.run())) {
         Ok(Ok(())) => {}
         Ok(Err(e)) => {
-            eprintln!("{}", one_line(&e.to_string()));
+            say(&one_line(&e.to_string()));
             std::process::exit(e.code);
         }
         Err(_) => {
-            if let Some(line) = LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()).take() {
-                eprintln!("{line}");
+            // The report is taken out first: printing it must not hold the
+            // lock the hook takes, should printing itself panic.
+            let line = LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()).take();
+            if let Some(line) = line {
+                say(&line);
             }
             std::process::exit(1)
         }

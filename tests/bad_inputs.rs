@@ -947,6 +947,49 @@ fn uniform_photos_give_blank_or_solid_portraits_with_a_warning() {
     assert!(dark_fraction(&png) > 0.95, "black, two-tone: solid ink");
 }
 
+/// Runs the binary in `dir` with its stdout and stderr pipes closed at once
+/// (`linemorph … 2>&1 | head -0`): a message it cannot print must not stop
+/// the job, nor hang it. Waits at most a minute.
+fn run_unread(dir: &Path, args: &[&str]) -> std::process::ExitStatus {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_linemorph"))
+        .current_dir(dir)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    drop(child.stdout.take());
+    drop(child.stderr.take());
+    for _ in 0..600 {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let _ = child.kill();
+    panic!("{args:?} still runs a minute after its output pipes closed");
+}
+
+/// A warning (no face in a white photo) and a listing, with nobody reading:
+/// the portrait is written and both exit 0. A panic while reporting used
+/// to deadlock on the lock its own report took.
+#[test]
+fn closed_output_pipes_lose_messages_not_work() {
+    let dir = scratch("closed-pipes");
+    write_png(
+        &dir.join("white.png"),
+        &image::RgbImage::from_pixel(64, 64, image::Rgb([255, 255, 255])),
+    );
+    let status = run_unread(&dir, &["portrait", "white.png", "-o", "p.svg"]);
+    assert!(status.success(), "{status}");
+    let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert!(run_unread(&dir, &["style", "list"]).success());
+    let status = run_unread(&dir, &["portrait", "missing.png", "-o", "q.svg"]);
+    assert_eq!(status.code(), Some(1), "the error's exit code survives");
+}
+
 // ----- determinism ---------------------------------------------------------
 
 #[test]

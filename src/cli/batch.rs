@@ -246,7 +246,7 @@ pub fn run(a: BatchArgs, quiet: bool) -> Result<(), CliError> {
     };
     write_atomic(&a.output.join(name), report.as_bytes())?;
     if !quiet {
-        eprintln!(
+        say!(
             "linemorph: {rendered} rendered, {skipped} already there, {failed} failed, in {:.1} s",
             start.elapsed().as_secs_f64()
         );
@@ -254,7 +254,7 @@ pub fn run(a: BatchArgs, quiet: bool) -> Result<(), CliError> {
     if failed > 0 {
         for o in outcomes.iter().filter(|o| o.result.is_err()) {
             if let Err(e) = &o.result {
-                eprintln!("{e}");
+                say!("{e}");
             }
         }
         return Err(CliError::io(

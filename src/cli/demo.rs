@@ -116,7 +116,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
                 write_atomic(&out(format!("{stem}.flrec.json")), rec.to_json().as_bytes())?;
             }
         }
-        println!(
+        out!(
             "{stem}: {w}×{h}, threshold {}, {lines} lines ({:.2} s) -> {}/{stem}.*",
             threshold,
             start.elapsed().as_secs_f64(),
@@ -137,7 +137,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
             .ok_or_else(|| CliError::internal("cannot render".into()))?;
         let out = a.out.join(format!("{stem}.line-drawing.restyled.png"));
         write_atomic(&out, &png_bytes(&to_rgb(&pixmap))?)?;
-        println!(
+        out!(
             "line art {} restyled in pen-and-ink -> {}",
             svg.display(),
             out.display()
@@ -154,7 +154,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
                 quiet,
             )?;
             let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
-            println!(
+            out!(
                 "morph {} -> {}: {} ({} bytes, {:.2} s)",
                 MORPH_PAIR.0,
                 MORPH_PAIR.1,

@@ -418,7 +418,7 @@ pub fn read_input(path: &Path, limits: InputLimits) -> Result<(RgbImage, bool), 
             CliError::io(path, format!("{e}{hint}"))
         })?;
         for note in &art.notes {
-            eprintln!("linemorph: {}: warning: {note}", path.display());
+            say!("linemorph: {}: warning: {note}", path.display());
         }
         return Ok((art.rgb, true));
     }
@@ -502,7 +502,7 @@ fn load_with(args: &PhotoArgs, limits: InputLimits) -> Result<LoadedPhoto, CliEr
             }
             None if art => detect_face(&luma).unwrap_or(Rect { x: 0, y: 0, w, h }),
             None => detect_face(&luma).unwrap_or_else(|| {
-                eprintln!(
+                say!(
                     "linemorph: {}: no face found; using a centred box (give --face X,Y,W,H or --regions FILE to place it)",
                     args.photo.display()
                 );

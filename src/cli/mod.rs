@@ -1,6 +1,25 @@
 //! The command-line interface: argument parsing, reading inputs, writing
 //! outputs and reporting errors. The library underneath knows no files.
 
+/// Prints a line on stderr. A closed stderr (`linemorph … 2>&1 | head`)
+/// loses the line but must not stop the job, as `eprintln!` would by
+/// panicking.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// Prints a line on stdout; a reader that has gone (`… | head -1`) loses
+/// the rest, as with `say!`.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 pub mod animate;
 pub mod batch;
 pub mod demo;

@@ -199,7 +199,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let photo = load(&a.photo)?;
     let used = linemorph::portrait::window_enlargement(&photo.layout, opts.enlarge);
     if used < opts.enlarge {
-        eprintln!(
+        say!(
             "linemorph: {}: --enlarge {} is lowered to {used:.2} for windows this large (an enlarged window has at most {} pixels)",
             a.photo.photo.display(),
             opts.enlarge,
@@ -295,7 +295,7 @@ fn plotter_bytes(scene: &Scene, style: &Style, paper: &Paper, a: &PortraitArgs) 
         PlotOrder::Optimized => Order::Optimized,
     };
     let p = plot(scene, style, paper, how, a.pen_width);
-    eprintln!(
+    say!(
         "plotter: {} lines for {} pen(s) on {}×{} mm: pen down {:.2} m, pen up {:.2} m",
         p.lines,
         p.pens,

@@ -132,7 +132,7 @@ pub fn run(a: StyleArgs) -> Result<(), CliError> {
 
 fn list(dir: &Path) -> Result<(), CliError> {
     for name in builtin_names() {
-        println!("{name:<24} built-in");
+        out!("{name:<24} built-in");
     }
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(());
@@ -149,7 +149,7 @@ fn list(dir: &Path) -> Result<(), CliError> {
             Ok(Err(e)) => format!("{} error(s)", e.0.len()),
             Err(e) => e.message,
         };
-        println!("{:<24} {state}", f.display());
+        out!("{:<24} {state}", f.display());
     }
     Ok(())
 }
@@ -162,7 +162,7 @@ fn check(file: &Path) -> Result<(), CliError> {
             } else {
                 format!(" ({})", s.name)
             };
-            println!("{}: ok{name}", file.display());
+            out!("{}: ok{name}", file.display());
             Ok(())
         }
         Err(errors) => {
@@ -172,7 +172,7 @@ fn check(file: &Path) -> Result<(), CliError> {
                     .as_ref()
                     .map(|s| format!(" (did you mean `{s}`?)"))
                     .unwrap_or_default();
-                eprintln!(
+                say!(
                     "linemorph: {}:{}:{}: {}{hint}",
                     file.display(),
                     e.line,
