@@ -16,6 +16,8 @@
 //!
 //! Pure geometry: a tone map in, cubic chains out.
 
+use rayon::prelude::*;
+
 use crate::face::Similarity;
 use crate::lines::bezier::Point;
 use crate::raster::GrayF;
@@ -168,8 +170,10 @@ pub fn hatch(tone: &Tone, width: u32, height: u32, p: &HatchParams) -> Vec<Hatch
         1.0
     };
     let na = p.angles.len().max(1);
-    let mut out = Vec::new();
-    for (level, &limit) in p.levels.iter().enumerate() {
+    // The levels are laid side by side and joined in order, so the runs are
+    // the same for any number of threads.
+    let level_runs = |(level, &limit): (usize, &f32)| {
+        let mut out = Vec::new();
         // The luma below which the tone is darker than this level.
         let limit = limit.clamp(0.0, 1.0).powf(1.0 / gamma);
         let family = (level / 2) % na;
@@ -215,8 +219,14 @@ pub fn hatch(tone: &Tone, width: u32, height: u32, p: &HatchParams) -> Vec<Hatch
                 t += STEP;
             }
         }
-    }
-    out
+        out
+    };
+    p.levels
+        .par_iter()
+        .enumerate()
+        .map(level_runs)
+        .collect::<Vec<_>>()
+        .concat()
 }
 
 /// The run from `t = a` to `t = b` along a family line (cut to the
@@ -320,6 +330,20 @@ mod tests {
                 len * inside
             })
             .sum()
+    }
+
+    #[test]
+    fn the_levels_laid_in_parallel_come_out_in_order() {
+        let with = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| hatch(&ramp(), 100, 40, &params()))
+        };
+        let one = with(1);
+        assert!(one.windows(2).all(|r| r[0].level <= r[1].level));
+        assert_eq!(one, with(3));
     }
 
     #[test]

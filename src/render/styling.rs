@@ -625,7 +625,26 @@ fn hatch_layer(scene: &Scene, style: &Style) -> Option<Layer> {
 /// only on the style's seed and the scene. Cost: linear in the scene's
 /// segments, plus hatching (linear in hatch lines × region edges crossed).
 pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
+    // The hatching reads only the tone: it is laid while the strokes are
+    // styled.
+    let (hatch, (mut layers, at)) =
+        rayon::join(|| hatch_layer(scene, style), || stroke_layers(scene, style));
+    if let Some(h) = hatch {
+        layers.insert(at, h);
+    }
+    Drawing {
+        width: scene.width,
+        height: scene.height,
+        paper: rgb(style.paper.color),
+        layers,
+    }
+}
+
+/// Every layer of the styled scene but the hatching, and the place of the
+/// hatching among them.
+fn stroke_layers(scene: &Scene, style: &Style) -> (Vec<Layer>, usize) {
     let mut rng = SplitMix(style.detail.seed);
+    let mut hatch_at = 1;
     let mut layers = vec![base_layer(scene, style)];
     // The line layer and line art's lines first, in a `lines` group (left
     // out when empty); then one group per face window, kept even when empty
@@ -684,7 +703,7 @@ pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
                     items,
                 });
             }
-            layers.extend(hatch_layer(scene, style));
+            hatch_at = layers.len();
             continue;
         }
         layers.push(Layer {
@@ -692,12 +711,7 @@ pub fn style_scene(scene: &Scene, style: &Style) -> Drawing {
             items,
         });
     }
-    Drawing {
-        width: scene.width,
-        height: scene.height,
-        paper: rgb(style.paper.color),
-        layers,
-    }
+    (layers, hatch_at)
 }
 
 #[cfg(test)]
