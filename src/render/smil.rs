@@ -132,10 +132,11 @@ impl Clock {
         v
     }
 
+    /// Played once, an animation holds its last value (`fill="freeze"`);
+    /// repeated without end, it has no last value to hold.
     fn finish(&self, a: Animate) -> Animate {
-        let a = a.set("fill", "freeze");
         match self.t.repeat {
-            RepeatMode::Once => a,
+            RepeatMode::Once => a.set("fill", "freeze"),
             _ => a.set("repeatCount", "indefinite"),
         }
     }
@@ -252,10 +253,12 @@ fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
     let winding = match a.paint {
         Paint::Stroke { .. } => 0,
         Paint::Fill { even_odd: false } => {
-            if !moved_only(&a.paths, &b.paths) {
-                return None;
+            if moved_only(&a.paths, &b.paths) {
+                if let Some(w) = winding_of(&a.paths) {
+                    return Some((a.paint, a.color, w));
+                }
             }
-            winding_of(&a.paths)?
+            same_way(&a.paths, &b.paths)?
         }
         Paint::Fill { even_odd: true } => return None,
     };
@@ -282,6 +285,68 @@ fn moved_only(a: &[SubPath], b: &[SubPath]) -> bool {
             .zip(&py)
             .all(|(p, q)| (q[0] - p[0] - d[0]).abs() <= 0.01 && (q[1] - p[1] - d[1]).abs() <= 0.01)
     })
+}
+
+/// `1` or `-1` when every closed sub-path of both ends encloses its area
+/// turning that way (by the sign of its area) or encloses none (a stroke's
+/// outline collapsed to its centre line, where it appears or vanishes):
+/// overlapping outlines of one path then add their windings and never
+/// cancel, so a non-zero fill of them all paints their union. The outlines
+/// of strokes are all drawn one way round, whichever way the stroke runs.
+fn same_way(a: &[SubPath], b: &[SubPath]) -> Option<i8> {
+    let mut sign = 0i8;
+    for sp in a.iter().chain(b) {
+        if !sp.closed {
+            return None;
+        }
+        let area = signed_area(sp);
+        // Under a hundredth of a square pixel: no ink to cancel.
+        if area.abs() < 0.01 {
+            continue;
+        }
+        let s = if area > 0.0 { 1 } else { -1 };
+        if sign != 0 && s != sign {
+            return None;
+        }
+        sign = s;
+    }
+    (sign != 0).then_some(sign)
+}
+
+/// The area a closed sub-path encloses, square pixels, positive when it
+/// turns clockwise on screen (y down); curves are flattened into eight
+/// chords, a fraction of a percent off.
+fn signed_area(sp: &SubPath) -> f64 {
+    let mut area = 0.0f64;
+    let mut p = sp.start;
+    let mut chord = |p: [f32; 2], q: [f32; 2]| {
+        area += p[0] as f64 * q[1] as f64 - q[0] as f64 * p[1] as f64;
+    };
+    for seg in &sp.segs {
+        match *seg {
+            Seg::Line(q) => {
+                chord(p, q);
+                p = q;
+            }
+            Seg::Cubic(c1, c2, q) => {
+                let c = crate::lines::bezier::Cubic {
+                    p0: p,
+                    p1: c1,
+                    p2: c2,
+                    p3: q,
+                };
+                let mut last = p;
+                for k in 1..=8 {
+                    let r = c.eval(k as f32 / 8.0);
+                    chord(last, r);
+                    last = r;
+                }
+                p = q;
+            }
+        }
+    }
+    chord(p, sp.start);
+    area / 2.0
 }
 
 /// `1` or `-1` when every sub-path is closed and its control polygon is
@@ -477,8 +542,31 @@ mod tests {
     }
 
     #[test]
-    fn runs_of_opaque_strokes_and_convex_fills_become_one_path() {
+    fn runs_of_opaque_strokes_and_fills_wound_one_way_become_one_path() {
         let square = |x: f32| fill(&[[x, 0.0], [x + 2.0, 0.0], [x + 2.0, 2.0], [x, 2.0]]);
+        // An L, wound as the squares are (clockwise on screen).
+        let ell = fill(&[
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 4.0],
+            [0.0, 4.0],
+        ]);
+        // The same L wound the other way.
+        let mut lle = ell.clone();
+        lle.paths[0] = SubPath::from_points(
+            &[
+                [0.0, 4.0],
+                [1.0, 4.0],
+                [1.0, 1.0],
+                [4.0, 1.0],
+                [4.0, 0.0],
+                [0.0, 0.0],
+            ],
+            true,
+        )
+        .unwrap();
         let a = vec![
             stroke(1.0, 1.0),
             stroke(2.0, 1.0),
@@ -486,31 +574,34 @@ mod tests {
             stroke(4.0, 0.5), // translucent: alone
             square(0.0),
             square(5.0),
-            // Not convex (an L): alone.
-            fill(&[
-                [0.0, 0.0],
-                [4.0, 0.0],
-                [4.0, 1.0],
-                [1.0, 1.0],
-                [1.0, 4.0],
-                [0.0, 4.0],
-            ]),
+            ell.clone(),
+            lle.clone(), // wound the other way: starts a run of its own
             stroke(5.0, 1.0),
         ];
         let m = merged(&a, &a);
         let sizes: Vec<usize> = m.iter().map(|(x, _)| x.paths.len()).collect();
-        assert_eq!(sizes, [3, 1, 2, 1, 1]);
+        assert_eq!(sizes, [3, 1, 3, 1, 1]);
         assert_eq!(m[0].0.length, None);
-        // A convex fill that changes shape on the way does not merge: its
-        // in-betweens need not stay convex.
+        // Fills that change shape on the way merge while both ends wind one
+        // way; a fill that turns over on the way does not.
         let (x, y) = (square(0.0), square(5.0));
         let grown = fill(&[[5.0, 0.0], [9.0, 0.0], [9.0, 2.0], [5.0, 2.0]]);
-        assert_eq!(merged(&[x.clone(), y.clone()], &[x, grown]).len(), 2);
+        assert_eq!(
+            merged(&[x.clone(), y.clone()], &[x.clone(), grown]).len(),
+            1
+        );
+        assert_eq!(merged(&[x.clone(), ell], &[x, lle]).len(), 2);
         // Opposite windings do not share a path.
         let cw = fill(&[[0.0, 0.0], [0.0, 2.0], [2.0, 2.0], [2.0, 0.0]]);
         assert_eq!(
             merged(&[square(0.0), cw.clone()], &[square(0.0), cw]).len(),
             2
+        );
+        // An outline collapsed to its centre line (no area) goes with any.
+        let flat = fill(&[[3.0, 1.0], [5.0, 1.0], [5.0, 1.0], [3.0, 1.0]]);
+        assert_eq!(
+            merged(&[square(0.0), flat.clone()], &[square(0.0), square(3.0)]).len(),
+            1
         );
     }
 

@@ -142,7 +142,7 @@ fn tapered_outline(
         .collect();
     let side =
         |k: usize, sign: f32| offset_cubic(&cubics[k], normals[k], normals[k + 1], halves[k], sign);
-    let mut segs = Vec::with_capacity(4 * n + 6);
+    let mut segs = Vec::with_capacity(2 * n + 2);
     let left: Vec<Cubic> = (0..n).map(|k| side(k, 1.0)).collect();
     let right: Vec<Cubic> = (0..n).rev().map(|k| side(k, -1.0)).collect();
     segs.extend(left.iter().map(|c| Seg::Cubic(c.p1, c.p2, c.p3)));
@@ -255,10 +255,11 @@ fn offset_cubic(c: &Cubic, n0: Point, n1: Point, h: [f32; 4], sign: f32) -> Cubi
 }
 
 /// The half disc at an end `p` from its side `p + h·n` round to `p − h·n`,
-/// turning through the direction `(n.y, −n.x)`, as two quarter-circle
-/// cubics.
+/// turning through the direction `(n.y, −n.x)`, as one cubic: its radius
+/// is at most 1.8 % off (a fiftieth of a pixel on a pen line two pixels
+/// wide), and a cap takes half the path data of two quarter circles.
 fn round_cap(p: Point, n: Point, h: f32, segs: &mut Vec<Seg>) {
-    const K: f32 = 0.552_284_8;
+    const K: f32 = 4.0 / 3.0;
     let d = [n[1], -n[0]];
     let at = |a: f32, b: f32| {
         [
@@ -266,8 +267,7 @@ fn round_cap(p: Point, n: Point, h: f32, segs: &mut Vec<Seg>) {
             p[1] + h * (a * n[1] + b * d[1]),
         ]
     };
-    segs.push(Seg::Cubic(at(1.0, K), at(K, 1.0), at(0.0, 1.0)));
-    segs.push(Seg::Cubic(at(-K, 1.0), at(-1.0, K), at(-1.0, 0.0)));
+    segs.push(Seg::Cubic(at(1.0, K), at(-1.0, K), at(-1.0, 0.0)));
 }
 
 fn dist(a: Point, b: Point) -> f32 {
@@ -823,16 +823,44 @@ mod tests {
         let w = widths_at_breaks(&sp);
         assert!(close(w[0], 0.16, 1e-4), "widths {w:?}");
         assert!(close(w[4], 2.0, 1e-4), "widths {w:?}");
-        // The round cap reaches one half width beyond the end, and only
-        // there; the free end is cut straight at x = 0.
+        // The round cap, one cubic, reaches one half width beyond the end
+        // at its middle, and stays within 2 % of that circle; the free end
+        // is cut straight at x = 0.
+        let caps: Vec<Cubic> = {
+            let mut at = sp.start;
+            let mut v = Vec::new();
+            for seg in &sp.segs {
+                match *seg {
+                    Seg::Line(p) => at = p,
+                    Seg::Cubic(a, b, c) => {
+                        v.push(Cubic {
+                            p0: at,
+                            p1: a,
+                            p2: b,
+                            p3: c,
+                        });
+                        at = c;
+                    }
+                }
+            }
+            v.into_iter()
+                .filter(|c| c.p0[0] > 99.9 && c.p3[0] > 99.9)
+                .collect()
+        };
+        assert_eq!(caps.len(), 1, "{sp:?}");
+        let tip = caps[0].eval(0.5);
+        assert!(
+            close(tip[0], 101.0, 1e-4) && close(tip[1], 10.0, 1e-4),
+            "{tip:?}"
+        );
+        for k in 0..=20 {
+            let p = caps[0].eval(k as f32 / 20.0);
+            let r = (p[0] - 100.0).hypot(p[1] - 10.0);
+            assert!((r - 1.0).abs() <= 0.02, "radius {r} at {p:?}");
+        }
         let pts = ends(&sp);
-        let max_x = pts.iter().map(|p| p[0]).fold(f32::NEG_INFINITY, f32::max);
         let min_x = pts.iter().map(|p| p[0]).fold(f32::INFINITY, f32::min);
-        assert!(close(max_x, 101.0, 1e-4), "{pts:?}");
         assert!(close(min_x, 0.0, 1e-4), "{pts:?}");
-        assert!(pts
-            .iter()
-            .any(|p| close(p[0], 101.0, 1e-4) && close(p[1], 10.0, 1e-4)));
     }
 
     #[test]
