@@ -741,11 +741,27 @@ pub fn portrait_scene(
         add_line_layer(
             &mut scene,
             layer,
-            style.lines.min_length,
+            line_min_length(style.lines.min_length, layer.face_width),
             &fit_params(style),
         );
     }
     scene
+}
+
+/// The face width, pixels, at which a style's `[lines] min_length` applies
+/// as written.
+pub const LINE_FACE: f32 = 250.0;
+
+/// The shortest line-layer line drawn on a face `face_width` pixels wide:
+/// the style's `min_length`, in proportion on a face narrower than
+/// [`LINE_FACE`]. An eye's crease that is 6 px long on a 250-px face is
+/// 2.3 px long on a 96-px one, and a fixed length would drop it.
+pub fn line_min_length(min_length: f32, face_width: f32) -> f32 {
+    if face_width > 0.0 && face_width < LINE_FACE {
+        min_length * face_width / LINE_FACE
+    } else {
+        min_length
+    }
 }
 
 /// Rendered line art's ink: pixels at least a quarter covered
@@ -804,6 +820,15 @@ mod tests {
             h: face,
         };
         layout_from_face(r, side, side)
+    }
+
+    #[test]
+    fn the_shortest_line_shrinks_with_a_small_face_only() {
+        assert!((line_min_length(6.0, 96.0) - 2.304).abs() < 1e-5);
+        assert_eq!(line_min_length(6.0, 125.0), 3.0);
+        for face in [250.0, 700.0, 0.0] {
+            assert_eq!(line_min_length(6.0, face), 6.0, "{face}");
+        }
     }
 
     #[test]

@@ -115,6 +115,8 @@ pub struct LineLayer {
     pub ink: Bitmap,
     /// Photo pixels per working pixel (1 unless the face was scaled down).
     pub unit: f32,
+    /// The width of the face box it was drawn for, photo pixels.
+    pub face_width: f32,
 }
 
 /// The line layer of a photo's luma for the face box `face` (photo
@@ -128,6 +130,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
     if w == 0 || h == 0 {
         return LineLayer {
             unit: 1.0,
+            face_width,
             ..LineLayer::default()
         };
     }
@@ -271,6 +274,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
         solids,
         ink,
         unit,
+        face_width,
     }
 }
 
