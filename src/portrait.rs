@@ -264,6 +264,16 @@ pub struct Analysis {
     pub tone: Option<Tone>,
 }
 
+/// The rectangles of the two eye windows, photo pixels.
+fn eye_rects(layout: &Layout) -> Vec<Rect> {
+    layout
+        .windows
+        .iter()
+        .filter(|w| matches!(w.name, WindowName::LE | WindowName::RE))
+        .map(|w| w.rect)
+        .collect()
+}
+
 /// The threshold for `luma` by the chosen source.
 pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource) -> u8 {
     match source {
@@ -303,7 +313,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
         || {
             opts.lines
                 .as_ref()
-                .map(|p| line_layer(luma, layout.face, p))
+                .map(|p| line_layer(luma, layout.face, &eye_rects(layout), p))
         },
         || {
             rayon::join(

@@ -119,12 +119,13 @@ pub struct LineLayer {
     pub face_width: f32,
 }
 
-/// The line layer of a photo's luma for the face box `face` (photo
-/// pixels). Cost at a working size of `n` pixels: the ETF and FDoG (about
+/// The line layer of a photo's luma for the face box `face` and the eye
+/// windows `eyes` (photo pixels; the pupil found in each is drawn as a
+/// solid dot). Cost at a working size of `n` pixels: the ETF and FDoG (about
 /// 100 multiply-adds and 30 bilinear samples per pixel, in parallel over
 /// rows) and a quarter of that again for the coarse scale, three exact
 /// distance transforms, thinning and tracking, all O(n).
-pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLayer {
+pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LineParams) -> LineLayer {
     let face_width = face.w as f32;
     let (w, h) = luma.dimensions();
     if w == 0 || h == 0 {
@@ -211,8 +212,16 @@ pub fn line_layer(luma: &GrayImage, face: Rect, params: &LineParams) -> LineLaye
     // they are part of; only areas of some size (brows, lash lines) are
     // solid. At least (6 % of the face)².
     let min_solid = (0.06 * face_width / unit).powi(2) as usize;
-    for piece in pieces(&solid) {
-        if piece.len() < min_solid {
+    let small: Vec<Vec<(usize, usize)>> = pieces(&solid)
+        .into_iter()
+        .filter(|p| p.len() < min_solid)
+        .collect();
+    let pupils: Vec<usize> = eyes
+        .iter()
+        .filter_map(|e| pupil(&small, *e, unit))
+        .collect();
+    for (i, piece) in small.into_iter().enumerate() {
+        if !pupils.contains(&i) {
             for (x, y) in piece {
                 solid.set(x, y, false);
                 thin_ink.set(x, y, true);
@@ -363,6 +372,36 @@ fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
     out
 }
 
+/// Which of the small solid `pieces` (working pixels) is the pupil of the
+/// eye window `eye` (photo pixels): the roundish one (its box at most twice
+/// as long as wide) nearest the window's centre, within its middle half.
+fn pupil(pieces: &[Vec<(usize, usize)>], eye: Rect, unit: f32) -> Option<usize> {
+    let (cx, cy) = (
+        (eye.x as f32 + eye.w as f32 / 2.0) / unit,
+        (eye.y as f32 + eye.h as f32 / 2.0) / unit,
+    );
+    let (rx, ry) = (eye.w as f32 / 4.0 / unit, eye.h as f32 / 4.0 / unit);
+    pieces
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let (mut x0, mut x1, mut y0, mut y1) = (usize::MAX, 0, usize::MAX, 0);
+            let (mut sx, mut sy) = (0.0f32, 0.0f32);
+            for &(x, y) in p {
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                sx += x as f32 + 0.5;
+                sy += y as f32 + 0.5;
+            }
+            let (bw, bh) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
+            let n = p.len() as f32;
+            let (dx, dy) = (sx / n - cx, sy / n - cy);
+            let round = bw <= 2.0 * bh && bh <= 2.0 * bw;
+            (round && dx.abs() <= rx && dy.abs() <= ry).then_some((i, dx * dx + dy * dy))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
 /// The skeleton of the lines of an FDoG at half size, at the full working
 /// size (each coarse pixel as its 2×2 block, so a line stays 8-connected),
 /// with their strengths.
@@ -449,7 +488,7 @@ mod tests {
             w: MIN_FACE as u32,
             h: 100,
         };
-        let layer = line_layer(&img, face, &LineParams::default());
+        let layer = line_layer(&img, face, &[], &LineParams::default());
         assert_eq!(layer.unit, 1.0);
         let ring: Vec<&InkLine> = layer
             .lines
@@ -471,6 +510,45 @@ mod tests {
     }
 
     #[test]
+    fn a_pupil_in_an_eye_window_stays_a_solid_dot() {
+        // A soft dark blob (an iris and its pupil) under a lid line, in a 200-px face:
+        // too small a solid to be kept on its own merits.
+        let img = GrayImage::from_fn(200, 200, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let disc = (-((x - 100.0).powi(2) + (y - 104.0).powi(2)) / (2.0 * 5.0 * 5.0)).exp();
+            let lid = (1.0 - (y - 96.0).abs()).clamp(0.0, 1.0)
+                * (24.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
+            image::Luma([(220.0 - 190.0 * disc.max(lid)) as u8])
+        });
+        let face = Rect {
+            x: 0,
+            y: 0,
+            w: 200,
+            h: 200,
+        };
+        let eye = Rect {
+            x: 60,
+            y: 74,
+            w: 80,
+            h: 60,
+        };
+        let in_disc = |c: &Contour| {
+            c.points
+                .iter()
+                .all(|p| (p[0] - 100.0).hypot(p[1] - 104.0) < 9.0)
+        };
+        let with = line_layer(&img, face, &[eye], &LineParams::default());
+        assert!(with.solids.iter().any(in_disc), "{:?}", with.solids);
+        // Without the eye window it is thinned like any small piece.
+        let without = line_layer(&img, face, &[], &LineParams::default());
+        assert!(!without.solids.iter().any(in_disc));
+        // A window whose middle is elsewhere keeps nothing either.
+        let aside = Rect { x: 0, ..eye };
+        let far = line_layer(&img, face, &[aside], &LineParams::default());
+        assert!(!far.solids.iter().any(in_disc));
+    }
+
+    #[test]
     fn a_small_face_is_analysed_enlarged_and_mapped_back() {
         // Two dark rings 3 px apart, as the lids of a small eye are: on the
         // photo's own grid the FDoG's blur would merge them.
@@ -485,7 +563,7 @@ mod tests {
             w: 75,
             h: 75,
         };
-        let layer = line_layer(&img, face, &LineParams::default());
+        let layer = line_layer(&img, face, &[], &LineParams::default());
         assert!((layer.unit - 0.5).abs() < 1e-3, "unit {}", layer.unit);
         let on = |r: f32| {
             layer.lines.iter().any(|l| {
@@ -509,7 +587,7 @@ mod tests {
             w: 640,
             h: 200,
         };
-        let layer = line_layer(&img, face, &LineParams::default());
+        let layer = line_layer(&img, face, &[], &LineParams::default());
         assert!((layer.unit - 2.0).abs() < 1e-3);
         assert!(!layer.lines.is_empty());
         for l in &layer.lines {
