@@ -40,9 +40,10 @@ pub fn detect_face(luma: &GrayImage) -> Option<Rect> {
     };
     let model = rustface::read_model(std::io::Cursor::new(MODEL)).ok()?;
     let mut detector = rustface::create_detector_with_model(model);
-    // A face under a twentieth of the photo's longer side is too small to
-    // draw its lines.
-    detector.set_min_face_size((img.width().max(img.height()) / 20).max(20));
+    // No minimum face size is set: this detector's pyramid always starts at
+    // the image's own size (it stores a minimum but never reads it), so its
+    // 40-px window, a sixteenth of 640 px, is the smallest it looks for;
+    // faces a little smaller still match it (the test finds a twentieth).
     detector.set_score_thresh(2.0);
     detector.set_pyramid_scale_factor(0.8);
     detector.set_slide_window_step(4, 4);
