@@ -2,6 +2,7 @@
 //! library through `cli`, and turns errors into one line on stderr and an
 //! exit code (2 for usage errors, 1 for input and output errors).
 
+#[macro_use]
 mod cli;
 
 use std::panic;
@@ -65,13 +66,6 @@ fn clap_message(e: &clap::Error) -> String {
     one_line(&msg)
 }
 
-/// Prints a line on stderr, which may be closed: losing the line is better
-/// than a panic while reporting.
-fn say(line: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "{line}");
-}
-
 fn main() {
     // A panic is a bug, but the user still gets one line and exit code 1.
     // The hook only records it: a panic the library catches itself (one
@@ -100,17 +94,14 @@ fn main() {
             return;
         }
         Err(e) => {
-            say(&format!(
-                "linemorph: {} (see linemorph --help)",
-                clap_message(&e)
-            ));
+            say!("linemorph: {} (see linemorph --help)", clap_message(&e));
             std::process::exit(2);
         }
     };
     match panic::catch_unwind(panic::AssertUnwindSafe(|| args.run())) {
         Ok(Ok(())) => {}
         Ok(Err(e)) => {
-            say(&one_line(&e.to_string()));
+            say!("{}", one_line(&e.to_string()));
             std::process::exit(e.code);
         }
         Err(_) => {
@@ -118,7 +109,7 @@ fn main() {
             // lock the hook takes, should printing itself panic.
             let line = LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()).take();
             if let Some(line) = line {
-                say(&line);
+                say!("{line}");
             }
             std::process::exit(1)
         }

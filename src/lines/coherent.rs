@@ -210,7 +210,9 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
     let (mut solid, mut thin_ink) = split_ink(&ink, params.solid_radius);
     // Small solid pieces (beads along a dark band of hair) draw as the line
     // they are part of; only areas of some size (brows, lash lines) are
-    // solid. At least (6 % of the face)².
+    // solid. At least (6 % of the face)². The pupil in each eye window is
+    // kept: thinned, it would be a stroke too short to draw, and the eye
+    // would be blank.
     let min_solid = (0.06 * face_width / unit).powi(2) as usize;
     let small: Vec<Vec<(usize, usize)>> = pieces(&solid)
         .into_iter()

@@ -40,6 +40,20 @@ impl SubPath {
         })
     }
 
+    /// Its segments as cubics, each from where the one before ended (a
+    /// straight segment as the cubic of a line); not the closing segment.
+    pub fn cubics(&self) -> impl Iterator<Item = Cubic> + '_ {
+        let mut at = self.start;
+        self.segs.iter().map(move |s| {
+            let c = match *s {
+                Seg::Line(p) => Cubic::line(at, p),
+                Seg::Cubic(a, b, p) => Cubic::new(at, a, b, p),
+            };
+            at = c.p3;
+            c
+        })
+    }
+
     /// A polyline (or polygon, when closed) sub-path; `None` when empty.
     pub fn from_points(points: &[Point], closed: bool) -> Option<SubPath> {
         let (&start, rest) = points.split_first()?;

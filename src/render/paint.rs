@@ -190,6 +190,13 @@ mod tests {
         SubPath::from_points(&[[x0, y0], [x1, y0], [x1, y1], [x0, y1]], true).unwrap()
     }
 
+    /// A drawing of one opaque black stroke from `a` to `b`.
+    fn line(a: [f32; 2], b: [f32; 2], width: f32, cap: LineCap, join: LineJoin) -> Drawing {
+        let stroke = Paint::Stroke { width, cap, join };
+        let path = SubPath::from_points(&[a, b], false).unwrap();
+        drawing(vec![item(vec![path], stroke, 1.0)])
+    }
+
     fn luma(img: &image::RgbImage, x: u32, y: u32) -> u8 {
         img.get_pixel(x, y).0[1]
     }
@@ -230,13 +237,13 @@ mod tests {
     fn a_one_pixel_line_gets_its_coverage_and_a_zoomed_view_scales_it() {
         // A horizontal line 1 px wide straddling two pixel rows: each row
         // half covered, as librsvg and Chromium draw it.
-        let stroke = Paint::Stroke {
-            width: 1.0,
-            cap: LineCap::Butt,
-            join: LineJoin::Miter,
-        };
-        let line = SubPath::from_points(&[[5.0, 15.0], [35.0, 15.0]], false).unwrap();
-        let d = drawing(vec![item(vec![line], stroke, 1.0)]);
+        let d = line(
+            [5.0, 15.0],
+            [35.0, 15.0],
+            1.0,
+            LineCap::Butt,
+            LineJoin::Miter,
+        );
         let img = to_rgb(&render_drawing(&d, View::whole(40, 30)).unwrap());
         for y in [14, 15] {
             let g = luma(&img, 20, y) as i32;
@@ -246,13 +253,13 @@ mod tests {
         // A line half a pixel wide inside row 15 covers half of it; drawn
         // at its size, tiny-skia's hairline would give it about a third
         // less, so the double-size drawing is what gets this right.
-        let thin = Paint::Stroke {
-            width: 0.5,
-            cap: LineCap::Butt,
-            join: LineJoin::Miter,
-        };
-        let line = SubPath::from_points(&[[5.0, 15.25], [35.0, 15.25]], false).unwrap();
-        let d2 = drawing(vec![item(vec![line], thin, 1.0)]);
+        let d2 = line(
+            [5.0, 15.25],
+            [35.0, 15.25],
+            0.5,
+            LineCap::Butt,
+            LineJoin::Miter,
+        );
         let img2 = to_rgb(&render_drawing(&d2, View::whole(40, 30)).unwrap());
         let g = luma(&img2, 20, 15) as i32;
         assert!((g - 120).abs() <= 12, "half a pixel of ink: {g}");
@@ -275,13 +282,13 @@ mod tests {
     #[test]
     fn the_bands_give_one_picture_for_any_number_of_threads() {
         // A round-capped diagonal across every band of a 40 × 30 portrait.
-        let stroke = Paint::Stroke {
-            width: 1.3,
-            cap: LineCap::Round,
-            join: LineJoin::Round,
-        };
-        let line = SubPath::from_points(&[[3.0, 1.5], [37.0, 28.7]], false).unwrap();
-        let d = drawing(vec![item(vec![line], stroke, 1.0)]);
+        let d = line(
+            [3.0, 1.5],
+            [37.0, 28.7],
+            1.3,
+            LineCap::Round,
+            LineJoin::Round,
+        );
         let with = |threads| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -238,11 +238,10 @@ fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
 /// an opaque stroke (stroking sub-paths of one path paints what stroking
 /// them as separate paths does when nothing is translucent, but for the
 /// anti-aliased edge where two strokes cross, now drawn once); or as an
-/// opaque non-zero fill whose every sub-path is convex, wound one way, and
-/// at the end only moved (dots): every in-between is then the same convex
-/// shape moved, and convex shapes of one winding fill, in one path, exactly
-/// their union. Other fills are left alone, since the windings of
-/// overlapping sub-paths of one path can cancel.
+/// opaque non-zero fill whose closed sub-paths all wind one way at both
+/// ends (stroke outlines, dots; see [`same_way`]). Other fills are left
+/// alone, since the windings of overlapping sub-paths of one path can
+/// cancel.
 fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
     if a.opacity < 1.0 || b.opacity < 1.0 || !same_structure(&a.paths, &b.paths) {
         return None;
@@ -252,39 +251,10 @@ fn merge_key(a: &Item, b: &Item) -> Option<(Paint, [u8; 3], i8)> {
     }
     let winding = match a.paint {
         Paint::Stroke { .. } => 0,
-        Paint::Fill { even_odd: false } => {
-            if moved_only(&a.paths, &b.paths) {
-                if let Some(w) = winding_of(&a.paths) {
-                    return Some((a.paint, a.color, w));
-                }
-            }
-            same_way(&a.paths, &b.paths)?
-        }
+        Paint::Fill { even_odd: false } => same_way(&a.paths, &b.paths)?,
         Paint::Fill { even_odd: true } => return None,
     };
     Some((a.paint, a.color, winding))
-}
-
-/// Whether each sub-path of `b` is that of `a` translated (to 0.01 px).
-/// Same structure is assumed.
-fn moved_only(a: &[SubPath], b: &[SubPath]) -> bool {
-    fn points(sp: &SubPath) -> Vec<[f32; 2]> {
-        let mut v = vec![sp.start];
-        for seg in &sp.segs {
-            match *seg {
-                Seg::Line(p) => v.push(p),
-                Seg::Cubic(p, q, r) => v.extend([p, q, r]),
-            }
-        }
-        v
-    }
-    a.iter().zip(b).all(|(x, y)| {
-        let (px, py) = (points(x), points(y));
-        let d = [py[0][0] - px[0][0], py[0][1] - px[0][1]];
-        px.iter()
-            .zip(&py)
-            .all(|(p, q)| (q[0] - p[0] - d[0]).abs() <= 0.01 && (q[1] - p[1] - d[1]).abs() <= 0.01)
-    })
 }
 
 /// `1` or `-1` when every closed sub-path of both ends encloses its area
@@ -293,6 +263,9 @@ fn moved_only(a: &[SubPath], b: &[SubPath]) -> bool {
 /// overlapping outlines of one path then add their windings and never
 /// cancel, so a non-zero fill of them all paints their union. The outlines
 /// of strokes are all drawn one way round, whichever way the stroke runs.
+/// An in-between blends two outlines wound alike; it could turn over only
+/// where a stroke turns half round on its way, which a morph to the
+/// nearest counterpart does not do.
 fn same_way(a: &[SubPath], b: &[SubPath]) -> Option<i8> {
     let mut sign = 0i8;
     for sp in a.iter().chain(b) {
@@ -315,91 +288,25 @@ fn same_way(a: &[SubPath], b: &[SubPath]) -> Option<i8> {
 
 /// The area a closed sub-path encloses, square pixels, positive when it
 /// turns clockwise on screen (y down); curves are flattened into eight
-/// chords, a fraction of a percent off.
+/// chords (a straight segment's are exact), a fraction of a percent off.
 fn signed_area(sp: &SubPath) -> f64 {
     let mut area = 0.0f64;
-    let mut p = sp.start;
     let mut chord = |p: [f32; 2], q: [f32; 2]| {
         area += p[0] as f64 * q[1] as f64 - q[0] as f64 * p[1] as f64;
     };
-    for seg in &sp.segs {
-        match *seg {
-            Seg::Line(q) => {
-                chord(p, q);
-                p = q;
-            }
-            Seg::Cubic(c1, c2, q) => {
-                let c = crate::lines::bezier::Cubic {
-                    p0: p,
-                    p1: c1,
-                    p2: c2,
-                    p3: q,
-                };
-                let mut last = p;
-                for k in 1..=8 {
-                    let r = c.eval(k as f32 / 8.0);
-                    chord(last, r);
-                    last = r;
-                }
-                p = q;
-            }
+    for c in sp.cubics() {
+        let mut last = c.p0;
+        for k in 1..=8 {
+            let r = c.eval(k as f32 / 8.0);
+            chord(last, r);
+            last = r;
         }
     }
-    chord(p, sp.start);
+    let end = sp.segs.last().map_or(sp.start, |s| match *s {
+        Seg::Line(p) | Seg::Cubic(_, _, p) => p,
+    });
+    chord(end, sp.start);
     area / 2.0
-}
-
-/// `1` or `-1` when every sub-path is closed and its control polygon is
-/// convex, turning once, all the same way (then, by the variation
-/// diminishing property of Béziers, each curve is convex too).
-fn winding_of(paths: &[SubPath]) -> Option<i8> {
-    let mut sign = 0i8;
-    for sp in paths {
-        if !sp.closed {
-            return None;
-        }
-        let mut pts = vec![sp.start];
-        for seg in &sp.segs {
-            match *seg {
-                Seg::Line(p) => pts.push(p),
-                Seg::Cubic(a, b, c) => pts.extend([a, b, c]),
-            }
-        }
-        pts.dedup();
-        while pts.len() > 1 && pts.last() == pts.first() {
-            pts.pop();
-        }
-        if pts.len() < 3 {
-            return None;
-        }
-        let n = pts.len();
-        let mut turn = 0.0f64;
-        for i in 0..n {
-            let (p, q, r) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
-            let (ux, uy) = ((q[0] - p[0]) as f64, (q[1] - p[1]) as f64);
-            let (vx, vy) = ((r[0] - q[0]) as f64, (r[1] - q[1]) as f64);
-            let cross = ux * vy - uy * vx;
-            let s: i8 = if cross > 0.0 {
-                1
-            } else if cross < 0.0 {
-                -1
-            } else {
-                0
-            };
-            if s != 0 {
-                if sign != 0 && s != sign {
-                    return None;
-                }
-                sign = s;
-            }
-            turn += cross.atan2(ux * vx + uy * vy);
-        }
-        // Once around, not twice.
-        if (turn.abs() - std::f64::consts::TAU).abs() > 1e-3 {
-            return None;
-        }
-    }
-    (sign != 0).then_some(sign)
 }
 
 /// The item pairs of a layer with each run of consecutive mergeable items

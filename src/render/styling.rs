@@ -826,27 +826,10 @@ mod tests {
         // The round cap, one cubic, reaches one half width beyond the end
         // at its middle, and stays within 2 % of that circle; the free end
         // is cut straight at x = 0.
-        let caps: Vec<Cubic> = {
-            let mut at = sp.start;
-            let mut v = Vec::new();
-            for seg in &sp.segs {
-                match *seg {
-                    Seg::Line(p) => at = p,
-                    Seg::Cubic(a, b, c) => {
-                        v.push(Cubic {
-                            p0: at,
-                            p1: a,
-                            p2: b,
-                            p3: c,
-                        });
-                        at = c;
-                    }
-                }
-            }
-            v.into_iter()
-                .filter(|c| c.p0[0] > 99.9 && c.p3[0] > 99.9)
-                .collect()
-        };
+        let caps: Vec<Cubic> = sp
+            .cubics()
+            .filter(|c| c.p0[0] > 99.9 && c.p3[0] > 99.9)
+            .collect();
         assert_eq!(caps.len(), 1, "{sp:?}");
         let tip = caps[0].eval(0.5);
         assert!(
