@@ -376,13 +376,14 @@ fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
 
 /// Which of the small solid `pieces` (working pixels) is the pupil of the
 /// eye window `eye` (photo pixels): the roundish one (its box at most twice
-/// as long as wide) nearest the window's centre, within its middle half.
+/// as long as wide) nearest the window's centre, within its middle third
+/// (wider, it took the blot where a lash line ends).
 fn pupil(pieces: &[Vec<(usize, usize)>], eye: Rect, unit: f32) -> Option<usize> {
     let (cx, cy) = (
         (eye.x as f32 + eye.w as f32 / 2.0) / unit,
         (eye.y as f32 + eye.h as f32 / 2.0) / unit,
     );
-    let (rx, ry) = (eye.w as f32 / 4.0 / unit, eye.h as f32 / 4.0 / unit);
+    let (rx, ry) = (eye.w as f32 / 6.0 / unit, eye.h as f32 / 6.0 / unit);
     pieces
         .iter()
         .enumerate()
