@@ -33,7 +33,7 @@ use crate::portrait::{fit_params, Portrait};
 use crate::raster::dt::Metric;
 use crate::raster::luma::luma_of;
 use crate::raster::{Bitmap, GrayF};
-use crate::render::coverage::{render_frame, Coverage};
+use crate::render::coverage::{render_frame, Coverage, LumaCanvas, Surface};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
 use crate::render::lottie::{lottie_json, tgs, LottieTiming, TgsError};
@@ -299,12 +299,6 @@ struct LevelMap {
     table: [u8; 256],
 }
 
-/// The 8-bit luma of an RGBA canvas pixel.
-#[inline]
-fn pixel_luma(p: &[u8]) -> i32 {
-    luma_of(p[0], p[1], p[2]) as i32
-}
-
 impl LevelMap {
     fn new(paper: [u8; 3], ink: [u8; 3]) -> Self {
         let p = luma_of(paper[0], paper[1], paper[2]) as i32;
@@ -328,41 +322,34 @@ impl LevelMap {
         }
     }
 
-    /// The levels of an RGBA canvas (opaque, so premultiplied is straight)
-    /// into `out`, reused.
-    fn levels(&self, pixmap: &Pixmap, out: &mut Vec<u8>) {
+    /// The levels of a grey canvas into `out`, reused.
+    fn levels(&self, canvas: &LumaCanvas, out: &mut Vec<u8>) {
         out.clear();
-        out.extend(
-            pixmap
-                .data()
-                .chunks_exact(4)
-                .map(|p| self.table[pixel_luma(p) as usize]),
-        );
+        out.extend(canvas.data().iter().map(|&l| self.table[l as usize]));
     }
 
-    /// The ink set of a canvas: pixels at least half-way to the ink.
-    fn ink(&self, pixmap: &Pixmap) -> Bitmap {
-        let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
-        let d = pixmap.data();
-        Bitmap::from_fn(w, h, |x, y| {
-            let p = &d[4 * (y * w + x)..];
-            2 * (self.paper - pixel_luma(p)) * self.span.signum() >= self.span.abs()
+    /// The ink set of a grey canvas: pixels at least half-way to the ink.
+    fn ink(&self, canvas: &LumaCanvas) -> Bitmap {
+        let w = canvas.width();
+        let d = canvas.data();
+        Bitmap::from_fn(w, d.len() / w.max(1), |x, y| {
+            2 * (self.paper - d[y * w + x] as i32) * self.span.signum() >= self.span.abs()
         })
     }
 }
 
 /// A reusable canvas and the scratch of a pixel-mode frame.
-struct Canvas {
-    pixmap: Pixmap,
+struct Canvas<S> {
+    surface: S,
     cov: Coverage,
     grey: GrayF,
     bits: Bitmap,
 }
 
-impl Canvas {
-    fn new(w: u32, h: u32) -> Result<Canvas, AnimationError> {
+impl<S: Surface> Canvas<S> {
+    fn new(w: u32, h: u32) -> Result<Canvas<S>, AnimationError> {
         Ok(Canvas {
-            pixmap: Pixmap::new(w, h).ok_or(AnimationError::Canvas(w, h))?,
+            surface: S::new(w, h).ok_or(AnimationError::Canvas(w, h))?,
             cov: Coverage::new(w as usize, h as usize),
             grey: GrayF::new(0, 0),
             bits: Bitmap::new(0, 0),
@@ -458,12 +445,12 @@ impl Animation {
         let inks: Option<Vec<Bitmap>> = if given_ink.is_some() {
             given_ink
         } else if pixel_mode || opts.pixel_pairs {
-            let mut canvas = Canvas::new(width, height)?;
+            let mut canvas = Canvas::<LumaCanvas>::new(width, height)?;
             Some(
                 keys.iter()
                     .map(|s| {
-                        render_frame(&style_scene(s, style), &mut canvas.pixmap, &mut canvas.cov);
-                        levels.ink(&canvas.pixmap)
+                        render_frame(&style_scene(s, style), &mut canvas.surface, &mut canvas.cov);
+                        levels.ink(&canvas.surface)
                     })
                     .collect(),
             )
@@ -608,7 +595,7 @@ impl Animation {
     }
 
     /// Draws frame `i` (play order) into `canvas`.
-    fn draw(&self, i: usize, canvas: &mut Canvas) {
+    fn draw<S: Surface>(&self, i: usize, canvas: &mut Canvas<S>) {
         let (leg, t) = self.at(i);
         let l = &self.legs[leg];
         match (self.opts.mode, &l.pixels) {
@@ -619,21 +606,21 @@ impl Animation {
                         (self.paper[i] as f32 + c * (self.ink[i] as f32 - self.paper[i] as f32))
                             .round() as u8
                     };
-                    [ch(0), ch(1), ch(2), 255]
+                    [ch(0), ch(1), ch(2)]
                 };
-                let data = canvas.pixmap.data_mut();
+                let surface = &mut canvas.surface;
                 match shade {
                     Shade::Bilevel => {
                         frame_bilevel_into(c, t, &mut canvas.bits);
                         let (on, off) = (mix(1.0), mix(0.0));
-                        for (px, &b) in data.chunks_exact_mut(4).zip(canvas.bits.as_slice()) {
-                            px.copy_from_slice(if b { &on } else { &off });
+                        for (k, &b) in canvas.bits.as_slice().iter().enumerate() {
+                            surface.set(k, if b { on } else { off });
                         }
                     }
                     Shade::Grey => {
                         frame_grey_into(c, t, &mut canvas.grey);
-                        for (px, &g) in data.chunks_exact_mut(4).zip(canvas.grey.as_slice()) {
-                            px.copy_from_slice(&mix(g));
+                        for (k, &g) in canvas.grey.as_slice().iter().enumerate() {
+                            surface.set(k, mix(g));
                         }
                     }
                 }
@@ -649,16 +636,16 @@ impl Animation {
                 } else {
                     self.frame_drawing(leg, t)
                 };
-                render_frame(&drawing, &mut canvas.pixmap, &mut canvas.cov)
+                render_frame(&drawing, &mut canvas.surface, &mut canvas.cov)
             }
         }
     }
 
     /// Frame `i` (play order) as RGB. Cost: one render.
     pub fn frame(&self, i: usize) -> Result<image::RgbImage, AnimationError> {
-        let mut canvas = Canvas::new(self.width, self.height)?;
+        let mut canvas = Canvas::<Pixmap>::new(self.width, self.height)?;
         self.draw(i, &mut canvas);
-        Ok(crate::render::paint::to_rgb(&canvas.pixmap))
+        Ok(crate::render::paint::to_rgb(&canvas.surface))
     }
 
     /// Every frame in play order, rendered in parallel: `work(i, rgba, out)`
@@ -671,15 +658,29 @@ impl Animation {
     pub fn for_each_frame<S, E>(
         &self,
         work: impl Fn(usize, &Pixmap, &mut S) + Sync,
-        mut sink: impl FnMut(usize, &mut S) -> Result<(), E>,
+        sink: impl FnMut(usize, &mut S) -> Result<(), E>,
     ) -> Result<(), E>
     where
         S: Default + Send,
         E: From<AnimationError>,
     {
+        self.each_frame(work, sink)
+    }
+
+    /// [`Animation::for_each_frame`] on any kind of canvas.
+    fn each_frame<C, S, E>(
+        &self,
+        work: impl Fn(usize, &C, &mut S) + Sync,
+        mut sink: impl FnMut(usize, &mut S) -> Result<(), E>,
+    ) -> Result<(), E>
+    where
+        C: Surface,
+        S: Default + Send,
+        E: From<AnimationError>,
+    {
         let n = self.frame_count();
         let chunk = (2 * rayon::current_num_threads()).clamp(2, 16).min(n);
-        let mut slots: Vec<(Canvas, S)> = (0..chunk)
+        let mut slots: Vec<(Canvas<C>, S)> = (0..chunk)
             .map(|_| Ok((Canvas::new(self.width, self.height)?, S::default())))
             .collect::<Result<_, AnimationError>>()?;
         for start in (0..n).step_by(chunk) {
@@ -689,7 +690,7 @@ impl Animation {
                 .enumerate()
                 .for_each(|(j, (canvas, out))| {
                     self.draw(start + j, canvas);
-                    work(start + j, &canvas.pixmap, out);
+                    work(start + j, &canvas.surface, out);
                 });
             for (j, (_, out)) in slots[..m].iter_mut().enumerate() {
                 sink(start + j, out)?;
@@ -726,7 +727,7 @@ impl Animation {
         }
         let n = self.frame_count();
         let chunk = (2 * rayon::current_num_threads()).clamp(2, 16).min(n);
-        let mut canvases: Vec<Canvas> = (0..chunk)
+        let mut canvases: Vec<Canvas<LumaCanvas>> = (0..chunk)
             .map(|_| Canvas::new(self.width, self.height))
             .collect::<Result<_, _>>()?;
         let mut slots: Vec<Slot> = (0..chunk).map(|_| Slot::default()).collect();
@@ -739,7 +740,7 @@ impl Animation {
                 .enumerate()
                 .for_each(|(j, (canvas, slot))| {
                     self.draw(start + j, canvas);
-                    levels.levels(&canvas.pixmap, &mut slot.levels);
+                    levels.levels(&canvas.surface, &mut slot.levels);
                 });
             let encoded: Vec<Result<_, GifError>> = (0..m)
                 .into_par_iter()
@@ -829,9 +830,9 @@ impl Animation {
         let mut previous: Vec<u8> = Vec::new();
         let mut packed: Vec<u8> = Vec::new();
         let w = w as usize;
-        self.for_each_frame(
-            |_, pixmap, out: &mut Vec<u8>| {
-                levels.levels(pixmap, out);
+        self.each_frame(
+            |_, canvas: &LumaCanvas, out: &mut Vec<u8>| {
+                levels.levels(canvas, out);
                 for v in out.iter_mut() {
                     *v = to4[*v as usize];
                 }
@@ -971,11 +972,9 @@ mod tests {
     #[test]
     fn level_map_runs_from_paper_to_ink_either_way_round() {
         let px = |l: u8| {
-            Pixmap::from_vec(
-                vec![l, l, l, 255],
-                tiny_skia::IntSize::from_wh(1, 1).unwrap(),
-            )
-            .unwrap()
+            let mut c = LumaCanvas::new(1, 1).unwrap();
+            c.clear([l; 3]);
+            c
         };
         let top = LEVELS as u8 - 1;
         let mut out = Vec::new();
@@ -1041,14 +1040,14 @@ mod tests {
         assert_eq!(anim.keyframe_frames(), vec![0, 4, 8]);
         let lm = LevelMap::new(anim.paper, anim.ink);
         let key = |s: &Scene| {
-            let mut c = Canvas::new(60, 40).unwrap();
-            render_frame(&style_scene(s, &style), &mut c.pixmap, &mut c.cov);
-            lm.ink(&c.pixmap)
+            let mut c = Canvas::<LumaCanvas>::new(60, 40).unwrap();
+            render_frame(&style_scene(s, &style), &mut c.surface, &mut c.cov);
+            lm.ink(&c.surface)
         };
         let frame = |a: &Animation, i| {
-            let mut c = Canvas::new(60, 40).unwrap();
+            let mut c = Canvas::<LumaCanvas>::new(60, 40).unwrap();
             a.draw(i, &mut c);
-            lm.ink(&c.pixmap)
+            lm.ink(&c.surface)
         };
         // The same ink within a pixel, both ways (the other end's strokes,
         // collapsed onto this one's, may widen a line by a fraction).
@@ -1103,14 +1102,14 @@ mod tests {
         let keys = vec![small(line_at(10.5)), small(line_at(20.5))];
         let anim = Animation::new(keys.clone(), &style, opts(4, RepeatMode::Once)).unwrap();
         let pixels = |d: &Drawing| {
-            let mut c = Canvas::new(60, 40).unwrap();
-            render_frame(d, &mut c.pixmap, &mut c.cov);
-            c.pixmap.data().to_vec()
+            let mut c = Canvas::<LumaCanvas>::new(60, 40).unwrap();
+            render_frame(d, &mut c.surface, &mut c.cov);
+            c.surface.data().to_vec()
         };
         let frame = |i| {
-            let mut c = Canvas::new(60, 40).unwrap();
+            let mut c = Canvas::<LumaCanvas>::new(60, 40).unwrap();
             anim.draw(i, &mut c);
-            c.pixmap.data().to_vec()
+            c.surface.data().to_vec()
         };
         let portrait = |k: &Scene| pixels(&crate::render::styling::style_portrait(k, &style));
         assert_eq!(frame(0), portrait(&keys[0]));
@@ -1141,10 +1140,10 @@ mod tests {
                     canvas[y * 60 + x] = v;
                 }
             }
-            let mut c = Canvas::new(60, 40).unwrap();
+            let mut c = Canvas::<LumaCanvas>::new(60, 40).unwrap();
             anim.draw(i, &mut c);
             let mut want = Vec::new();
-            lm.levels(&c.pixmap, &mut want);
+            lm.levels(&c.surface, &mut want);
             assert_eq!(canvas, want, "frame {i}");
             i += 1;
         }

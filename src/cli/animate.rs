@@ -11,6 +11,7 @@ use linemorph::morph::Correspondences;
 use linemorph::raster::dt::Metric;
 use linemorph::raster::Bitmap;
 use linemorph::render::html::player_html;
+use linemorph::render::paint::encode_png;
 use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
 use rayon::prelude::*;
 
@@ -460,26 +461,11 @@ fn write_animation(
             let digits = (frames.saturating_sub(1)).to_string().len().max(3);
             anim.for_each_frame(
                 |_, pixmap, png: &mut Vec<u8>| {
-                    png.clear();
-                    let rgb: Vec<u8> = pixmap
-                        .data()
-                        .chunks_exact(4)
-                        .flat_map(|p| [p[0], p[1], p[2]])
-                        .collect();
-                    let enc = image::codecs::png::PngEncoder::new_with_quality(
-                        &mut *png,
-                        image::codecs::png::CompressionType::Fast,
-                        image::codecs::png::FilterType::Adaptive,
-                    );
-                    // An in-memory encode of a valid buffer does not fail;
-                    // if it did, the empty file is caught below.
-                    let _ = image::ImageEncoder::write_image(
-                        enc,
-                        &rgb,
-                        pixmap.width(),
-                        pixmap.height(),
-                        image::ExtendedColorType::Rgb8,
-                    );
+                    // An in-memory encode of a valid canvas does not fail;
+                    // if it did, the empty buffer is caught below.
+                    if encode_png(pixmap, true, png).is_err() {
+                        png.clear();
+                    }
                 },
                 |i, png| {
                     if png.is_empty() {

@@ -10,20 +10,22 @@
 //! identically painted items, instead of one rasterizer set-up per item.
 //!
 //! Within a run, coverage is the winding number clamped to 1, so strokes
-//! that overlap come out as their union, as one SVG path of them would.
-//! Even-odd fills, which accumulation cannot resolve, are handed to
-//! tiny-skia in their place in the drawing order.
+//! that overlap come out as their union, as one SVG path of them would;
+//! an even-odd fill folds its winding about the odd numbers. Frames are
+//! painted in RGBA or, for outputs that keep only grey levels, in luma.
 
-use tiny_skia::{FillRule, Pixmap, Transform};
+use tiny_skia::{FillRule, Pixmap};
 
 use super::drawing::{Drawing, Item, Paint, Seg, SubPath};
-use super::paint::{build_path, sk_paint, sk_stroke};
+use super::paint::{build_path, sk_stroke};
 use crate::lines::bezier::Point;
+use crate::raster::luma::luma_of;
 
-/// How far a flattened curve may stray from the curve, pixels: chords cut
-/// inside a curve, and on a line two pixels wide a tenth of a pixel would
-/// be a tenth of its ink.
-const TOLERANCE: f32 = 0.02;
+/// How far a chord of a flattened curve may stray from the curve, pixels.
+/// The vertices are moved out to keep the curve's area (see
+/// [`Coverage::cubic`]), so on a line two pixels wide no ink is lost on
+/// average, and a point moves by at most two thirds of this.
+const TOLERANCE: f32 = 0.1;
 
 /// Coverage below this is left as paper (a 512th: no 8-bit channel moves).
 const EPSILON: f32 = 1.0 / 512.0;
@@ -74,7 +76,7 @@ impl Coverage {
         };
         let top = p[1].max(0.0);
         let bottom = q[1].min(self.h as f32);
-        if top >= bottom {
+        if top >= bottom || self.w == 0 {
             return;
         }
         let dxdy = (q[0] - p[0]) / (q[1] - p[1]);
@@ -103,13 +105,24 @@ impl Coverage {
 
     /// The part of an edge within one row, from `xa` to `xb`, of signed
     /// height `d`: shared among the columns it crosses in proportion to
-    /// its run through each (it is straight).
+    /// its run through each (it is straight). The row's touched span is
+    /// widened once here, not per cell: a flattened curve is mostly pieces
+    /// within one or two cells.
     #[inline]
     fn row_piece(&mut self, row: usize, xa: f32, xb: f32, d: f32) {
         let (l, r) = if xa < xb { (xa, xb) } else { (xb, xa) };
         let first = floor(l);
+        // Columns first..=floor(r) and the one after, on the canvas; a
+        // piece reaching past the right edge leaves the sum non-zero up to
+        // it, and one left of it lands on column 0.
+        let wf = self.w as f32;
+        let lo = first.clamp(0.0, wf - 1.0) as u32;
+        let hi = (floor(r) + 2.0).clamp(1.0, wf) as u32;
+        let span = &mut self.cols[row];
+        *span = (span.0.min(lo), span.1.max(hi));
+        let base = row * self.w;
         if r <= first + 1.0 {
-            self.cell(row, first, 0.5 * (l + r), d);
+            self.cell(base, first, 0.5 * (l + r), d);
             return;
         }
         let per_px = d / (r - l);
@@ -118,46 +131,33 @@ impl Coverage {
         // Columns left of the canvas all land on column 0: merge them.
         if c < 0.0 {
             let end = r.min(0.0);
-            self.cell(row, -1.0, 0.0, per_px * (end - l));
+            self.cell(base, -1.0, 0.0, per_px * (end - l));
             x = end;
             c = 0.0;
         }
-        while x < r {
-            if c >= self.w as f32 {
-                // The rest is right of the canvas: it covers nothing, but
-                // the sum past the touched columns is no longer zero.
-                self.cols[row].1 = self.w as u32;
-                break;
-            }
+        // Right of the canvas the rest covers nothing.
+        while x < r && c < wf {
             let end = (c + 1.0).min(r);
-            self.cell(row, c, 0.5 * (x + end), per_px * (end - x));
+            self.cell(base, c, 0.5 * (x + end), per_px * (end - x));
             x = end;
             c += 1.0;
         }
     }
 
-    /// A piece of edge inside column `c` at mean x `xm`, of signed height
-    /// `d`: the cell gets the area right of the piece, the next cell the
-    /// rest, so the running sum holds `d` from there on.
+    /// A piece of edge inside column `c` of the row starting at `base`, at
+    /// mean x `xm`, of signed height `d`: the cell gets the area right of
+    /// the piece, the next cell the rest, so the running sum holds `d`
+    /// from there on.
     #[inline]
-    fn cell(&mut self, row: usize, c: f32, xm: f32, d: f32) {
-        let base = row * self.w;
+    fn cell(&mut self, base: usize, c: f32, xm: f32, d: f32) {
         if c < 0.0 {
             self.acc[base] += d;
-            let span = &mut self.cols[row];
-            *span = (0, span.1.max(1));
             return;
         }
         let ci = c as i32 as usize;
         if ci >= self.w {
-            self.cols[row].1 = self.w as u32;
             return;
         }
-        let span = &mut self.cols[row];
-        *span = (
-            span.0.min(ci as u32),
-            span.1.max((ci + 2).min(self.w) as u32),
-        );
         let f = (xm - c).clamp(0.0, 1.0);
         self.acc[base + ci] += d * (1.0 - f);
         if ci + 1 < self.w {
@@ -189,15 +189,22 @@ impl Coverage {
             d2[k] = 2.0 * q * h * h + 6.0 * e * h * h * h;
             d3[k] = 6.0 * e * h * h * h;
         }
+        // Chords cut inside the curve, each by two thirds of its sagitta
+        // (h²/8 of the curvature vector) on average: each inner vertex is
+        // moved out by that much, a twelfth of the second difference
+        // centred on it, so the polygon keeps the curve's area to fourth
+        // order and strays from it by less than a chord alone would.
+        let mut at = a;
         for _ in 1..n {
-            let q = [p[0] + d1[0], p[1] + d1[1]];
-            self.line(p, q);
-            p = q;
+            p = [p[0] + d1[0], p[1] + d1[1]];
+            let q = [p[0] - d2[0] / 12.0, p[1] - d2[1] / 12.0];
+            self.line(at, q);
+            at = q;
             d1 = [d1[0] + d2[0], d1[1] + d2[1]];
             d2 = [d2[0] + d3[0], d2[1] + d3[1]];
         }
         // The last point exactly, so a chain's pieces meet without a gap.
-        self.line(p, b);
+        self.line(at, b);
     }
 
     /// Adds a sub-path as a filled outline (an open one is closed by a
@@ -263,9 +270,12 @@ impl Coverage {
     }
 
     /// Calls `f(pixel index, coverage)` for every pixel with coverage
-    /// (`0..=1`, the winding number's size clamped to 1) and clears the
-    /// accumulator. Cost: O(the span of pixels touched in each row).
-    pub fn resolve(&mut self, mut f: impl FnMut(usize, f32)) {
+    /// (`0..=1`) and clears the accumulator. Under the non-zero rule the
+    /// coverage is the winding number's size clamped to 1; under even-odd
+    /// it folds about the odd numbers (1 − |w − 1| on 0..=2, and so on), as
+    /// FreeType's grey rasterizer resolves it: exact wherever one edge
+    /// crosses a pixel. Cost: O(the span of pixels touched in each row).
+    pub fn resolve(&mut self, rule: FillRule, mut f: impl FnMut(usize, f32)) {
         let (lo, hi) = self.rows;
         for row in lo..hi.min(self.h) {
             let (left, right) = std::mem::replace(&mut self.cols[row], (self.w as u32, 0));
@@ -275,7 +285,17 @@ impl Coverage {
             for (x, a) in cells.iter_mut().enumerate() {
                 sum += *a;
                 *a = 0.0;
-                let c = sum.abs().min(1.0);
+                let c = match rule {
+                    FillRule::Winding => sum.abs().min(1.0),
+                    FillRule::EvenOdd => {
+                        let m = sum.abs() % 2.0;
+                        if m > 1.0 {
+                            2.0 - m
+                        } else {
+                            m
+                        }
+                    }
+                };
                 if c > EPSILON {
                     f(start + x, c);
                 }
@@ -285,23 +305,121 @@ impl Coverage {
     }
 }
 
-/// Renders a drawing at its size (photo pixels, no view) into `pixmap`
-/// (opaque RGBA, the drawing's size), with `cov` as scratch (its size).
-/// Opaque fills are composited one by one and opaque strokes one sub-path
-/// at a time; runs of translucent items painted alike (colour, opacity,
-/// paint) as one; even-odd fills go to tiny-skia. Cost: O(path length +
-/// the row spans each composite covers).
-pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) {
-    let [r, g, b] = drawing.paper;
-    pixmap.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+/// A canvas that frames are painted on, opaque: RGBA ([`Pixmap`]) for
+/// pictures, or one luma byte a pixel ([`LumaCanvas`]) for outputs that
+/// keep only grey levels (GIF, APNG, the ink of a frame), which is a
+/// quarter of the memory to clear, blend and read.
+pub trait Surface: Sized + Send {
+    /// A canvas of `w × h` pixels; `None` when the size cannot be held.
+    fn new(w: u32, h: u32) -> Option<Self>;
+    /// Paints every pixel `paper`.
+    fn clear(&mut self, paper: [u8; 3]);
+    /// Paints pixel `i` (row-major) `color`, opaque.
+    fn set(&mut self, i: usize, color: [u8; 3]);
+    /// Paints `color` at `opacity` over the pixels by the coverage in `cov`
+    /// under `rule`, and clears it.
+    fn composite(&mut self, cov: &mut Coverage, rule: FillRule, color: [u8; 3], opacity: f32);
+}
+
+/// `dst` moved towards `ink` by `a` (`0..=1`), rounded to a byte.
+#[inline]
+fn blend(dst: u8, ink: f32, a: f32) -> u8 {
+    let f = dst as f32;
+    (f + (ink - f) * a + 0.5) as u8
+}
+
+impl Surface for Pixmap {
+    fn new(w: u32, h: u32) -> Option<Self> {
+        Pixmap::new(w, h)
+    }
+
+    fn clear(&mut self, [r, g, b]: [u8; 3]) {
+        self.fill(tiny_skia::Color::from_rgba8(r, g, b, 255));
+    }
+
+    fn set(&mut self, i: usize, [r, g, b]: [u8; 3]) {
+        if let Some(px) = self.data_mut().get_mut(4 * i..4 * i + 4) {
+            px.copy_from_slice(&[r, g, b, 255]);
+        }
+    }
+
+    fn composite(&mut self, cov: &mut Coverage, rule: FillRule, color: [u8; 3], opacity: f32) {
+        let data = self.data_mut();
+        let ink = color.map(|c| c as f32);
+        cov.resolve(rule, |i, c| {
+            let a = c * opacity;
+            for (v, &k) in data[4 * i..4 * i + 3].iter_mut().zip(&ink) {
+                *v = blend(*v, k, a);
+            }
+        });
+    }
+}
+
+/// A grey canvas: the 8-bit luma ([`luma_of`]) of each pixel, row-major.
+/// Blending luma is blending the colours and taking the luma of the
+/// result, up to rounding; for grey paper and ink it is the same bytes.
+pub struct LumaCanvas {
+    width: usize,
+    data: Vec<u8>,
+}
+
+impl LumaCanvas {
+    /// The pixels, row-major.
+    pub fn data(&self) -> &[u8] {
+        &self.data
+    }
+
+    /// The width, pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+}
+
+impl Surface for LumaCanvas {
+    fn new(w: u32, h: u32) -> Option<Self> {
+        let n = (w as usize).checked_mul(h as usize)?;
+        (n > 0).then(|| LumaCanvas {
+            width: w as usize,
+            data: vec![0; n],
+        })
+    }
+
+    fn clear(&mut self, [r, g, b]: [u8; 3]) {
+        self.data.fill(luma_of(r, g, b));
+    }
+
+    fn set(&mut self, i: usize, [r, g, b]: [u8; 3]) {
+        if let Some(v) = self.data.get_mut(i) {
+            *v = luma_of(r, g, b);
+        }
+    }
+
+    fn composite(&mut self, cov: &mut Coverage, rule: FillRule, [r, g, b]: [u8; 3], opacity: f32) {
+        let data = &mut self.data;
+        let ink = luma_of(r, g, b) as f32;
+        cov.resolve(rule, |i, c| data[i] = blend(data[i], ink, c * opacity));
+    }
+}
+
+/// Renders a drawing at its size (photo pixels, no view) onto `surface`
+/// (the drawing's size), with `cov` as scratch (its size). Opaque fills
+/// and every even-odd fill are composited one by one, opaque strokes one
+/// sub-path at a time, runs of translucent items painted alike (colour,
+/// opacity, paint) as one. Cost: O(path length + the row spans each
+/// composite covers).
+pub fn render_frame<S: Surface>(drawing: &Drawing, surface: &mut S, cov: &mut Coverage) {
+    surface.clear(drawing.paper);
     let items: Vec<&Item> = drawing.layers.iter().flat_map(|l| &l.items).collect();
     let mut i = 0;
     while i < items.len() {
         let first = items[i];
         let opacity = first.opacity.clamp(0.0, 1.0);
         match first.paint {
+            // An SVG viewer fills each even-odd path by itself: windings of
+            // two paths must not cancel.
             Paint::Fill { even_odd: true } => {
-                fill_even_odd(first, pixmap);
+                add_item(first, cov);
+                surface.composite(cov, FillRule::EvenOdd, first.color, opacity);
                 i += 1;
             }
             // Opaque strokes one sub-path at a time, as an SVG viewer
@@ -312,14 +430,14 @@ pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) 
                 let stroke = sk_stroke(width, cap, join);
                 for k in 0..first.paths.len() {
                     add_stroke(&first.paths[k..k + 1], &stroke, cov);
-                    composite(cov, pixmap, first.color, opacity);
+                    surface.composite(cov, FillRule::Winding, first.color, opacity);
                 }
                 i += 1;
             }
             // An opaque fill by itself, for the same reason.
             Paint::Fill { .. } if opacity >= 1.0 => {
                 add_item(first, cov);
-                composite(cov, pixmap, first.color, opacity);
+                surface.composite(cov, FillRule::Winding, first.color, opacity);
                 i += 1;
             }
             _ => {
@@ -328,7 +446,7 @@ pub fn render_frame(drawing: &Drawing, pixmap: &mut Pixmap, cov: &mut Coverage) 
                     add_item(items[j], cov);
                     j += 1;
                 }
-                composite(cov, pixmap, first.color, opacity);
+                surface.composite(cov, FillRule::Winding, first.color, opacity);
                 i = j;
             }
         }
@@ -356,34 +474,6 @@ fn add_item(item: &Item, cov: &mut Coverage) {
 fn add_stroke(paths: &[SubPath], stroke: &tiny_skia::Stroke, cov: &mut Coverage) {
     if let Some(outline) = build_path(paths).and_then(|p| p.stroke(stroke, 1.0)) {
         cov.sk_path(&outline);
-    }
-}
-
-/// Paints `color` at `opacity` over the pixmap by the accumulated
-/// coverage, and clears it.
-fn composite(cov: &mut Coverage, pixmap: &mut Pixmap, color: [u8; 3], opacity: f32) {
-    let data = pixmap.data_mut();
-    let ink = color.map(|c| c as f32);
-    cov.resolve(|i, c| {
-        let a = c * opacity;
-        let px = &mut data[4 * i..4 * i + 3];
-        for (v, &k) in px.iter_mut().zip(&ink) {
-            let f = *v as f32;
-            *v = (f + (k - f) * a + 0.5) as u8;
-        }
-    });
-}
-
-fn fill_even_odd(item: &Item, pixmap: &mut Pixmap) {
-    if let Some(path) = build_path(&item.paths) {
-        let paint = sk_paint(item);
-        pixmap.fill_path(
-            &path,
-            &paint,
-            FillRule::EvenOdd,
-            Transform::identity(),
-            None,
-        );
     }
 }
 
@@ -425,7 +515,7 @@ mod tests {
         let mut cov = Coverage::new(w, h);
         paths.iter().for_each(|p| cov.sub_path(p));
         let mut out = vec![0.0; w * h];
-        cov.resolve(|i, c| out[i] = c);
+        cov.resolve(FillRule::Winding, |i, c| out[i] = c);
         out
     }
 
@@ -497,6 +587,65 @@ mod tests {
         assert!((area - std::f32::consts::PI * 25.0).abs() < 0.4, "{area}");
         assert!(c[8 * 16 + 8] > 0.9999);
         assert_eq!(c[0], 0.0);
+    }
+
+    #[test]
+    fn even_odd_folds_the_winding_and_keeps_edge_coverage() {
+        // Two squares wound the same way, the inner one's edges half-way
+        // through pixels: windings 1 and 2.
+        let mut cov = Coverage::new(8, 1);
+        for sp in [rect(0.0, 0.0, 8.0, 1.0), rect(2.5, 0.0, 5.5, 1.0)] {
+            cov.sub_path(&sp);
+        }
+        let mut out = [0.0f32; 8];
+        cov.resolve(FillRule::EvenOdd, |i, c| out[i] = c);
+        assert_eq!(out, [1.0, 1.0, 0.5, 0.0, 0.0, 0.5, 1.0, 1.0]);
+        // The same under non-zero is all ink, and the accumulator was
+        // cleared by the first resolve.
+        for sp in [rect(0.0, 0.0, 8.0, 1.0), rect(2.5, 0.0, 5.5, 1.0)] {
+            cov.sub_path(&sp);
+        }
+        cov.resolve(FillRule::Winding, |i, c| out[i] = c);
+        assert_eq!(out, [1.0; 8]);
+    }
+
+    #[test]
+    fn a_luma_canvas_is_the_luma_of_the_colour_frame() {
+        use crate::render::drawing::{LineCap, LineJoin};
+        let stroke = Paint::Stroke {
+            width: 1.5,
+            cap: LineCap::Round,
+            join: LineJoin::Round,
+        };
+        let line = SubPath::from_points(&[[3.0, 4.0], [27.0, 17.0]], false).unwrap();
+        let ring = vec![rect(14.0, 2.0, 28.0, 12.0), rect(17.0, 5.0, 24.5, 8.5)];
+        let items = |ink: [u8; 3], tint: [u8; 3]| {
+            let mut a = Item::black(
+                vec![rect(2.0, 2.0, 12.5, 12.5)],
+                Paint::Fill { even_odd: false },
+                0.6,
+            );
+            a.color = tint;
+            let mut b = Item::black(vec![line.clone()], stroke, 1.0);
+            b.color = ink;
+            let mut c = Item::black(ring.clone(), Paint::Fill { even_odd: true }, 1.0);
+            c.color = ink;
+            vec![a, b, c]
+        };
+        for (ink, tint, most) in [
+            ([0, 0, 0], [90, 90, 90], 0),
+            ([20, 40, 160], [200, 60, 30], 2),
+        ] {
+            let d = drawing(30, 20, items(ink, tint));
+            let mut rgba = Pixmap::new(30, 20).unwrap();
+            render_frame(&d, &mut rgba, &mut Coverage::new(30, 20));
+            let mut grey = LumaCanvas::new(30, 20).unwrap();
+            render_frame(&d, &mut grey, &mut Coverage::new(30, 20));
+            for (p, &l) in rgba.data().chunks_exact(4).zip(grey.data()) {
+                let want = luma_of(p[0], p[1], p[2]) as i32;
+                assert!((want - l as i32).abs() <= most, "{want} {l}");
+            }
+        }
     }
 
     #[test]

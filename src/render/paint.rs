@@ -165,9 +165,63 @@ pub fn to_rgb(pixmap: &Pixmap) -> image::RgbImage {
     image::RgbImage::from_raw(pixmap.width(), pixmap.height(), raw).expect("3 bytes per pixel")
 }
 
+/// An opaque canvas as PNG into `out` (cleared first): 8-bit grey when
+/// every pixel is grey, as a black-and-white style's are (a third of the
+/// bytes to filter and compress, and a smaller file), else 8-bit RGB.
+/// `fast` trades size for speed (animation frames). Cost: one pass to
+/// test and pack the pixels, then the encoder's.
+pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), image::ImageError> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::{ExtendedColorType, ImageEncoder};
+    let px = pixmap.data();
+    let grey = px.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
+    let (raw, colour): (Vec<u8>, _) = if grey {
+        (
+            px.chunks_exact(4).map(|p| p[0]).collect(),
+            ExtendedColorType::L8,
+        )
+    } else {
+        let rgb = px.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]);
+        (rgb.collect(), ExtendedColorType::Rgb8)
+    };
+    out.clear();
+    let compression = if fast {
+        CompressionType::Fast
+    } else {
+        CompressionType::Default
+    };
+    PngEncoder::new_with_quality(&mut *out, compression, FilterType::Adaptive).write_image(
+        &raw,
+        pixmap.width(),
+        pixmap.height(),
+        colour,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_grey_canvas_is_written_as_a_grey_png_and_a_colour_one_as_rgb() {
+        let mut p = Pixmap::new(3, 2).unwrap();
+        p.fill(tiny_skia::Color::from_rgba8(200, 200, 200, 255));
+        let mut out = Vec::new();
+        for (fast, colour) in [(true, false), (false, false), (true, true)] {
+            if colour {
+                p.data_mut()[..3].copy_from_slice(&[10, 20, 30]);
+            }
+            encode_png(&p, fast, &mut out).unwrap();
+            let back = image::load_from_memory(&out).unwrap();
+            let want = if colour {
+                image::ColorType::Rgb8
+            } else {
+                image::ColorType::L8
+            };
+            assert_eq!(back.color(), want);
+            assert_eq!(back.to_rgb8().into_raw(), to_rgb(&p).into_raw());
+        }
+    }
     use crate::render::drawing::Layer;
 
     fn drawing(items: Vec<Item>) -> Drawing {
