@@ -160,6 +160,11 @@ pub enum AnimationError {
 struct Part {
     pair: ScenePair,
     fade: Option<(f32, f32)>,
+    /// The part styled at both ends, when the two have one structure
+    /// (every item a counterpart whose paths interpolate): its in-betweens
+    /// are then these interpolated, as the animated SVG and Lottie play
+    /// them, not styled again frame by frame.
+    ends: Option<(Drawing, Drawing)>,
 }
 
 /// One leg, from one keyframe to the next.
@@ -243,7 +248,11 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Si
 /// with `crossfade`, A's half fading out and B's fading in.
 fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool) -> Vec<Part> {
     use Side::*;
-    let part = |pair, fade| Part { pair, fade };
+    let part = |pair, fade| Part {
+        pair,
+        fade,
+        ends: Option::None,
+    };
     if crossfade {
         return vec![
             part(subset(pair, A, A, A, A), Some((1.0, 0.0))),
@@ -476,7 +485,15 @@ impl Animation {
                 } else {
                     let pair = morph_scenes(&keys[i], &keys[i + 1], opts.metric, &params, motion)
                         .map_err(|e| morph_err(i, e))?;
-                    parts(&pair, motion, opts.crossfade)
+                    let mut parts = parts(&pair, motion, opts.crossfade);
+                    for p in &mut parts {
+                        let (a, b) = (
+                            style_scene(&p.pair.start, style),
+                            style_scene(&p.pair.end, style),
+                        );
+                        p.ends = a.lerp(&b, 0.0).is_some().then_some((a, b));
+                    }
+                    parts
                 };
                 Ok(Leg { parts, pixels })
             })
@@ -576,12 +593,18 @@ impl Animation {
         (leg, (j - leg * k) as f32 / k as f32)
     }
 
-    /// The styled drawings of a stroke-mode frame, one per part, with the
-    /// parts' cross-fade opacities applied, merged into one drawing.
+    /// The styled drawings of a stroke-mode frame, one per part (its styled
+    /// ends interpolated where they can be, else its scenes interpolated
+    /// and styled), with the parts' cross-fade opacities applied, merged
+    /// into one drawing.
     fn frame_drawing(&self, leg: usize, t: f32) -> Drawing {
         let mut merged: Option<Drawing> = None;
         for p in &self.legs[leg].parts {
-            let d = style_scene(&lerp_scene(&p.pair, t), &self.style);
+            let d = match &p.ends {
+                Some((a, b)) => a.lerp(b, t),
+                None => None,
+            };
+            let d = d.unwrap_or_else(|| style_scene(&lerp_scene(&p.pair, t), &self.style));
             let d = match p.fade {
                 Some((o0, o1)) => with_opacity(d, o0 + t * (o1 - o0)),
                 None => d,
@@ -907,11 +930,14 @@ impl Animation {
                 l.parts
                     .iter()
                     .map(|p| {
-                        (
-                            style_scene(&p.pair.start, &self.style),
-                            style_scene(&p.pair.end, &self.style),
-                            p.fade,
-                        )
+                        let (a, b) = match &p.ends {
+                            Some((a, b)) => (a.clone(), b.clone()),
+                            None => (
+                                style_scene(&p.pair.start, &self.style),
+                                style_scene(&p.pair.end, &self.style),
+                            ),
+                        };
+                        (a, b, p.fade)
                     })
                     .collect()
             })

@@ -162,6 +162,34 @@ pub struct Drawing {
 }
 
 impl Drawing {
+    /// The drawing `t` (`0..=1`) of the way to `other`, item by item as an
+    /// animated SVG plays it ([`Item::lerp`]); `None` unless the two have
+    /// one size, paper and structure: the same layers of the same items.
+    /// Cost: linear in the points.
+    pub fn lerp(&self, other: &Drawing, t: f32) -> Option<Drawing> {
+        if (self.width, self.height, self.paper) != (other.width, other.height, other.paper)
+            || self.layers.len() != other.layers.len()
+        {
+            return None;
+        }
+        let layers = self
+            .layers
+            .iter()
+            .zip(&other.layers)
+            .map(|(a, b)| {
+                if a.id != b.id || a.items.len() != b.items.len() {
+                    return None;
+                }
+                let items = a.items.iter().zip(&b.items).map(|(x, y)| x.lerp(y, t));
+                Some(Layer {
+                    id: a.id.clone(),
+                    items: items.collect::<Option<_>>()?,
+                })
+            })
+            .collect::<Option<_>>()?;
+        Some(Drawing { layers, ..*self })
+    }
+
     /// The drawing with every coordinate rounded to `decimals` decimals
     /// (at most four), as [`path_data_at`] writes it. Writing a rounded
     /// drawing at the same precision changes nothing more, so an SVG and a
@@ -184,6 +212,92 @@ impl Drawing {
             }
         }
         out
+    }
+}
+
+/// Whether two lists of sub-paths have one structure: as many sub-paths,
+/// each closed or open alike, with the same kinds of segments in order.
+/// Only such paths can be interpolated point for point (what SMIL does to
+/// `d`, Lottie to a path's vertices, and [`Drawing::lerp`]).
+pub(crate) fn same_structure(a: &[SubPath], b: &[SubPath]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.closed == y.closed
+                && x.segs.len() == y.segs.len()
+                && x.segs.iter().zip(&y.segs).all(|(p, q)| {
+                    matches!(
+                        (p, q),
+                        (Seg::Line(_), Seg::Line(_)) | (Seg::Cubic(..), Seg::Cubic(..))
+                    )
+                })
+        })
+}
+
+fn lerp_point(a: Point, b: Point, t: f32) -> Point {
+    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+}
+
+impl SubPath {
+    /// The sub-path `t` of the way to `other`, point by point; `other`
+    /// must have its structure ([`same_structure`]).
+    fn lerp(&self, other: &SubPath, t: f32) -> SubPath {
+        let l = |a, b| lerp_point(a, b, t);
+        SubPath {
+            start: l(self.start, other.start),
+            segs: self
+                .segs
+                .iter()
+                .zip(&other.segs)
+                .map(|(p, q)| match (*p, *q) {
+                    (Seg::Cubic(a, b, c), Seg::Cubic(d, e, f)) => {
+                        Seg::Cubic(l(a, d), l(b, e), l(c, f))
+                    }
+                    (Seg::Line(a), Seg::Line(b) | Seg::Cubic(_, _, b)) => Seg::Line(l(a, b)),
+                    (Seg::Cubic(_, _, a), Seg::Line(b)) => Seg::Line(l(a, b)),
+                })
+                .collect(),
+            closed: self.closed,
+        }
+    }
+}
+
+impl Item {
+    /// The item `t` of the way to `other`: every point, the opacity and a
+    /// stroke's width. `None` unless both are painted alike (fill rule or
+    /// stroke ends, colour) and their paths have one structure.
+    pub(crate) fn lerp(&self, other: &Item, t: f32) -> Option<Item> {
+        let paint = match (self.paint, other.paint) {
+            (Paint::Fill { even_odd: a }, Paint::Fill { even_odd: b }) if a == b => self.paint,
+            (
+                Paint::Stroke { width, cap, join },
+                Paint::Stroke {
+                    width: w2,
+                    cap: c2,
+                    join: j2,
+                },
+            ) if cap == c2 && join == j2 => Paint::Stroke {
+                width: width + t * (w2 - width),
+                cap,
+                join,
+            },
+            _ => return None,
+        };
+        if self.color != other.color || !same_structure(&self.paths, &other.paths) {
+            return None;
+        }
+        Some(Item {
+            paths: self
+                .paths
+                .iter()
+                .zip(&other.paths)
+                .map(|(a, b)| a.lerp(b, t))
+                .collect(),
+            paint,
+            color: self.color,
+            opacity: self.opacity + t * (other.opacity - self.opacity),
+            window: self.window,
+            length: self.length,
+        })
     }
 }
 
@@ -626,6 +740,42 @@ mod tests {
             s.push(',');
         }
         assert_eq!(s, "12,12.5,-0.25,0,0,1.23,101,");
+    }
+
+    #[test]
+    fn drawings_of_one_structure_interpolate_point_by_point() {
+        let line = |y: f32| SubPath::from_points(&[[0.0, y], [10.0, y]], false).unwrap();
+        let stroke = |width| Paint::Stroke {
+            width,
+            cap: LineCap::Round,
+            join: LineJoin::Round,
+        };
+        let drawing = |y: f32, width: f32, opacity: f32| Drawing {
+            width: 20,
+            height: 20,
+            paper: [255; 3],
+            layers: vec![Layer {
+                id: "lines".into(),
+                items: vec![Item::black(vec![line(y)], stroke(width), opacity)],
+            }],
+        };
+        let (a, b) = (drawing(2.0, 1.0, 1.0), drawing(6.0, 3.0, 0.0));
+        assert_eq!(a.lerp(&b, 0.0), Some(a.clone()));
+        assert_eq!(a.lerp(&b, 1.0), Some(b.clone()));
+        assert_eq!(a.lerp(&b, 0.25), Some(drawing(3.0, 1.5, 0.75)));
+        // A fill against a stroke, a path with another segment, another
+        // colour: nothing to interpolate.
+        let mut c = b.clone();
+        c.layers[0].items[0].paint = Paint::Fill { even_odd: false };
+        assert_eq!(a.lerp(&c, 0.5), None);
+        let mut c = b.clone();
+        c.layers[0].items[0].paths[0]
+            .segs
+            .push(Seg::Line([12.0, 6.0]));
+        assert_eq!(a.lerp(&c, 0.5), None);
+        let mut c = b.clone();
+        c.layers[0].items[0].color = [9, 9, 9];
+        assert_eq!(a.lerp(&c, 0.5), None);
     }
 
     #[test]

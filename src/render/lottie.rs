@@ -23,8 +23,9 @@
 
 use serde::{Serialize, Serializer};
 
+use super::drawing::same_structure;
 use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
-use super::smil::{merged, same_structure, MorphPart, RepeatMode};
+use super::smil::{merged, MorphPart, RepeatMode};
 
 /// Timing of a Lottie animation.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,7 +7,9 @@
 use svg::node::element::{Animate, Group, Rectangle};
 use svg::Document;
 
-use super::drawing::{hex, path_data, push_num, Drawing, Item, Paint, Seg, SubPath};
+use super::drawing::{
+    hex, path_data, push_num, same_structure, Drawing, Item, Paint, Seg, SubPath,
+};
 use super::svg::item_path;
 
 /// How the animation repeats.
@@ -49,20 +51,6 @@ pub struct Timing {
     pub seconds: f32,
     /// Repeat mode.
     pub repeat: RepeatMode,
-}
-
-pub(crate) fn same_structure(a: &[SubPath], b: &[SubPath]) -> bool {
-    a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            x.closed == y.closed
-                && x.segs.len() == y.segs.len()
-                && x.segs.iter().zip(&y.segs).all(|(p, q)| {
-                    matches!(
-                        (p, q),
-                        (Seg::Line(_), Seg::Line(_)) | (Seg::Cubic(..), Seg::Cubic(..))
-                    )
-                })
-        })
 }
 
 fn secs(v: f32) -> String {
