@@ -491,7 +491,7 @@ impl Animation {
                             style_scene(&p.pair.start, style),
                             style_scene(&p.pair.end, style),
                         );
-                        p.ends = a.lerp(&b, 0.0).is_some().then_some((a, b));
+                        p.ends = a.interpolates_to(&b).then_some((a, b));
                     }
                     parts
                 };

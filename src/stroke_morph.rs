@@ -14,7 +14,7 @@
 //!
 //! Written by hand: it is the heart of the animation.
 
-use crate::lines::bezier::{Cubic, Point};
+use crate::lines::bezier::{lerp_point, Cubic, Point};
 use crate::lines::fit::{fit, refit, Fit, FitParams};
 use crate::morph::MorphError;
 use crate::raster::dt::{feature_transform_metric, FeatureTransform, Metric};
@@ -433,10 +433,6 @@ fn push_ends<T>(pass: usize, fixed: T, moved: T, start: &mut Vec<T>, end: &mut V
     end.push(b);
 }
 
-fn lerp_pt(a: Point, b: Point, t: f32) -> Point {
-    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
-}
-
 /// The in-between scene at `t ∈ [0, 1]`: every control point, sample and
 /// dot linearly interpolated (what SMIL does to `d`). Cost: linear.
 pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
@@ -450,8 +446,12 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .collect(),
         structure: fa.structure.clone(),
     };
-    let lerp_samples =
-        |sa: &[Point], sb: &[Point]| sa.iter().zip(sb).map(|(&p, &q)| lerp_pt(p, q, t)).collect();
+    let lerp_samples = |sa: &[Point], sb: &[Point]| {
+        sa.iter()
+            .zip(sb)
+            .map(|(&p, &q)| lerp_point(p, q, t))
+            .collect()
+    };
     Scene {
         width: a.width,
         height: a.height,
@@ -482,7 +482,7 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .iter()
             .zip(&b.dots)
             .map(|(x, y)| SceneDot {
-                at: lerp_pt(x.at, y.at, t),
+                at: lerp_point(x.at, y.at, t),
                 ..*x
             })
             .collect(),

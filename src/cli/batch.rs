@@ -8,13 +8,13 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 
-use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::paint::render_drawing;
 use linemorph::render::pdf::{drawing_pdf, PageSetup};
 use linemorph::render::svg::{gzip, to_svg};
 use linemorph::render::View;
 
 use super::input::{load, PhotoArgs};
-use super::output::{png_bytes, write_atomic};
+use super::output::{pixmap_png, write_atomic};
 use super::progress::Progress;
 use super::style::StyleArg;
 use super::CliError;
@@ -127,7 +127,7 @@ fn render_one(
             _ => {
                 let pixmap = render_drawing(&drawing, view)
                     .ok_or_else(|| CliError::io(photo, "too large to render as PNG".into()))?;
-                png_bytes(&to_rgb(&pixmap))?
+                pixmap_png(&pixmap)?
             }
         };
         write_atomic(path, &bytes)?;

@@ -11,7 +11,7 @@ use linemorph::portrait::{
     analyze, line_art_scene, portrait_drawing, style_lod, Analysis, AnalysisOptions,
 };
 use linemorph::render::drawing::decimals_for;
-use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::paint::render_drawing;
 use linemorph::render::styling::style_scene;
 use linemorph::render::svg::to_svg;
 use linemorph::render::{regions_overlay, View};
@@ -19,7 +19,7 @@ use linemorph::style::{builtin, builtin_names};
 
 use super::animate::AnimateArgs;
 use super::input::{load, PhotoArgs};
-use super::output::{png_bytes, write_atomic};
+use super::output::{pixmap_png, png_bytes, write_atomic};
 use super::CliError;
 
 /// The two photos of one face that the demo morphs.
@@ -110,7 +110,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
                 .ok_or_else(|| CliError::internal("cannot render".into()))?;
             write_atomic(
                 &out(format!("{stem}.{style_name}.png")),
-                &png_bytes(&to_rgb(&pixmap))?,
+                &pixmap_png(&pixmap)?,
             )?;
             if style_name == "line-drawing" {
                 write_atomic(&out(format!("{stem}.flrec.json")), rec.to_json().as_bytes())?;
@@ -136,7 +136,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
         let pixmap = render_drawing(&drawing, View::whole(w, h))
             .ok_or_else(|| CliError::internal("cannot render".into()))?;
         let out = a.out.join(format!("{stem}.line-drawing.restyled.png"));
-        write_atomic(&out, &png_bytes(&to_rgb(&pixmap))?)?;
+        write_atomic(&out, &pixmap_png(&pixmap)?)?;
         out!(
             "line art {} restyled in pen-and-ink -> {}",
             svg.display(),

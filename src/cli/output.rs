@@ -150,6 +150,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Encodes a rendered canvas as PNG in memory: grey when its pixels are
+/// (see [`encode_png`]).
+pub fn pixmap_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, CliError> {
+    let mut out = Vec::new();
+    linemorph::render::paint::encode_png(pixmap, false, &mut out)
+        .map_err(|e| CliError::internal(format!("cannot encode PNG: {e}")))?;
+    Ok(out)
+}
+
 /// Encodes an RGB image as PNG in memory.
 pub fn png_bytes(img: &image::RgbImage) -> Result<Vec<u8>, CliError> {
     let mut out = Vec::new();

@@ -9,7 +9,7 @@ use linemorph::portrait::{analyze, line_art_scene, portrait_scene, style_lod, st
 use linemorph::raster::Bitmap;
 use linemorph::render::drawing::{decimals_for, Drawing};
 use linemorph::render::html::viewer_html;
-use linemorph::render::paint::{render_drawing, to_rgb};
+use linemorph::render::paint::render_drawing;
 use linemorph::render::pdf::{drawing_pdf, PageSetup};
 use linemorph::render::plotter::{plot, Order, Paper};
 use linemorph::render::styling::{style_portrait, style_scene};
@@ -19,7 +19,7 @@ use linemorph::scene::Scene;
 use linemorph::style::Style;
 
 use super::input::{load, parse_frect, AnalysisArgs, LodArgs, PhotoArgs};
-use super::output::{check_distinct, check_not_input, png_bytes, write_atomic, Staged};
+use super::output::{check_distinct, check_not_input, pixmap_png, png_bytes, write_atomic, Staged};
 use super::style::StyleArg;
 use super::CliError;
 
@@ -350,7 +350,7 @@ fn drawing_bytes(
                     let (ow, oh) = view.output_size();
                     CliError::usage(format!("cannot render a {ow}×{oh} image"))
                 })?;
-                png_bytes(&to_rgb(&pixmap))?
+                pixmap_png(&pixmap)?
             }
         },
     };

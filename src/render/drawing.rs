@@ -3,7 +3,7 @@
 //! construction: they differ only in who turns the same paths into pixels.
 
 use crate::face::WindowName;
-use crate::lines::bezier::{Cubic, Point};
+use crate::lines::bezier::{lerp_point, Cubic, Point};
 
 /// One segment of a sub-path, starting where the previous one ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -162,31 +162,45 @@ pub struct Drawing {
 }
 
 impl Drawing {
+    /// Whether the drawing interpolates to `other` ([`Drawing::lerp`]):
+    /// one size and paper, the same layers of the same items, each pair
+    /// painted alike with paths of one structure. Cost: linear in the
+    /// segments, no allocation.
+    pub fn interpolates_to(&self, other: &Drawing) -> bool {
+        (self.width, self.height, self.paper) == (other.width, other.height, other.paper)
+            && self.layers.len() == other.layers.len()
+            && self.layers.iter().zip(&other.layers).all(|(a, b)| {
+                a.id == b.id
+                    && a.items.len() == b.items.len()
+                    && a.items
+                        .iter()
+                        .zip(&b.items)
+                        .all(|(x, y)| x.interpolates_to(y))
+            })
+    }
+
     /// The drawing `t` (`0..=1`) of the way to `other`, item by item as an
-    /// animated SVG plays it ([`Item::lerp`]); `None` unless the two have
-    /// one size, paper and structure: the same layers of the same items.
-    /// Cost: linear in the points.
+    /// animated SVG plays it ([`Item::lerp`]); `None` unless it
+    /// [interpolates](Drawing::interpolates_to) to it. Cost: linear in the
+    /// points.
     pub fn lerp(&self, other: &Drawing, t: f32) -> Option<Drawing> {
-        if (self.width, self.height, self.paper) != (other.width, other.height, other.paper)
-            || self.layers.len() != other.layers.len()
-        {
+        if !self.interpolates_to(other) {
             return None;
         }
         let layers = self
             .layers
             .iter()
             .zip(&other.layers)
-            .map(|(a, b)| {
-                if a.id != b.id || a.items.len() != b.items.len() {
-                    return None;
-                }
-                let items = a.items.iter().zip(&b.items).map(|(x, y)| x.lerp(y, t));
-                Some(Layer {
-                    id: a.id.clone(),
-                    items: items.collect::<Option<_>>()?,
-                })
+            .map(|(a, b)| Layer {
+                id: a.id.clone(),
+                items: a
+                    .items
+                    .iter()
+                    .zip(&b.items)
+                    .map(|(x, y)| x.lerp(y, t))
+                    .collect(),
             })
-            .collect::<Option<_>>()?;
+            .collect();
         Some(Drawing { layers, ..*self })
     }
 
@@ -233,10 +247,6 @@ pub(crate) fn same_structure(a: &[SubPath], b: &[SubPath]) -> bool {
         })
 }
 
-fn lerp_point(a: Point, b: Point, t: f32) -> Point {
-    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
-}
-
 impl SubPath {
     /// The sub-path `t` of the way to `other`, point by point; `other`
     /// must have its structure ([`same_structure`]).
@@ -262,30 +272,36 @@ impl SubPath {
 }
 
 impl Item {
-    /// The item `t` of the way to `other`: every point, the opacity and a
-    /// stroke's width. `None` unless both are painted alike (fill rule or
-    /// stroke ends, colour) and their paths have one structure.
-    pub(crate) fn lerp(&self, other: &Item, t: f32) -> Option<Item> {
-        let paint = match (self.paint, other.paint) {
-            (Paint::Fill { even_odd: a }, Paint::Fill { even_odd: b }) if a == b => self.paint,
+    /// Whether the item interpolates to `other`: painted alike (fill rule,
+    /// or stroke ends; a stroke's width may differ), the same colour, and
+    /// paths of one structure ([`same_structure`]).
+    fn interpolates_to(&self, other: &Item) -> bool {
+        let alike = match (self.paint, other.paint) {
+            (Paint::Fill { even_odd: a }, Paint::Fill { even_odd: b }) => a == b,
             (
-                Paint::Stroke { width, cap, join },
+                Paint::Stroke { cap, join, .. },
                 Paint::Stroke {
-                    width: w2,
-                    cap: c2,
-                    join: j2,
+                    cap: c, join: j, ..
                 },
-            ) if cap == c2 && join == j2 => Paint::Stroke {
-                width: width + t * (w2 - width),
+            ) => cap == c && join == j,
+            _ => false,
+        };
+        alike && self.color == other.color && same_structure(&self.paths, &other.paths)
+    }
+
+    /// The item `t` of the way to `other`, which it must
+    /// [interpolate](Item::interpolates_to) to: every point, the opacity
+    /// and a stroke's width.
+    fn lerp(&self, other: &Item, t: f32) -> Item {
+        let paint = match (self.paint, other.paint) {
+            (Paint::Stroke { width, cap, join }, Paint::Stroke { width: w, .. }) => Paint::Stroke {
+                width: width + t * (w - width),
                 cap,
                 join,
             },
-            _ => return None,
+            _ => self.paint,
         };
-        if self.color != other.color || !same_structure(&self.paths, &other.paths) {
-            return None;
-        }
-        Some(Item {
+        Item {
             paths: self
                 .paths
                 .iter()
@@ -297,7 +313,7 @@ impl Item {
             opacity: self.opacity + t * (other.opacity - self.opacity),
             window: self.window,
             length: self.length,
-        })
+        }
     }
 }
 

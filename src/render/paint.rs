@@ -202,26 +202,6 @@ pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), 
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_grey_canvas_is_written_as_a_grey_png_and_a_colour_one_as_rgb() {
-        let mut p = Pixmap::new(3, 2).unwrap();
-        p.fill(tiny_skia::Color::from_rgba8(200, 200, 200, 255));
-        let mut out = Vec::new();
-        for (fast, colour) in [(true, false), (false, false), (true, true)] {
-            if colour {
-                p.data_mut()[..3].copy_from_slice(&[10, 20, 30]);
-            }
-            encode_png(&p, fast, &mut out).unwrap();
-            let back = image::load_from_memory(&out).unwrap();
-            let want = if colour {
-                image::ColorType::Rgb8
-            } else {
-                image::ColorType::L8
-            };
-            assert_eq!(back.color(), want);
-            assert_eq!(back.to_rgb8().into_raw(), to_rgb(&p).into_raw());
-        }
-    }
     use crate::render::drawing::Layer;
 
     fn drawing(items: Vec<Item>) -> Drawing {
@@ -357,6 +337,27 @@ mod tests {
         for y in [7, 8, 15, 16, 23, 24] {
             let darkest = (0..40).map(|x| luma(&img, x, y)).min().unwrap();
             assert!(darkest < 100, "row {y}: {darkest}");
+        }
+    }
+
+    #[test]
+    fn a_grey_canvas_is_written_as_a_grey_png_and_a_colour_one_as_rgb() {
+        let mut p = Pixmap::new(3, 2).unwrap();
+        p.fill(tiny_skia::Color::from_rgba8(200, 200, 200, 255));
+        let mut out = Vec::new();
+        for (fast, colour) in [(true, false), (false, false), (true, true)] {
+            if colour {
+                p.data_mut()[..3].copy_from_slice(&[10, 20, 30]);
+            }
+            encode_png(&p, fast, &mut out).unwrap();
+            let back = image::load_from_memory(&out).unwrap();
+            let want = if colour {
+                image::ColorType::Rgb8
+            } else {
+                image::ColorType::L8
+            };
+            assert_eq!(back.color(), want);
+            assert_eq!(back.to_rgb8().into_raw(), to_rgb(&p).into_raw());
         }
     }
 }
