@@ -14,7 +14,13 @@
 //!   the darkest pixel of its disc;
 //! * that contrast is several times (`noise_ratio`) the spread of the ring
 //!   itself (its median absolute deviation), so a blob in busy texture (hair,
-//!   stubble, a patterned collar) is not taken for a freckle on clean skin.
+//!   stubble, a patterned collar) is not taken for a freckle on clean skin;
+//! * it is round: the two curvatures of the blurred image at its centre
+//!   (the eigenvalues of its Hessian at the blob's scale) are both those of
+//!   a pit and the smaller is at least `min_roundness` of the larger. A
+//!   crease, a lash line or the gap between two teeth is a valley, curved
+//!   across and flat along, and the detector would otherwise bead it with
+//!   a chain of "freckles".
 //!
 //! Cost: one Gaussian blur and Laplacian per scale (O(pixels) each), a
 //! sort per scale for the median, and O(r²) per candidate.
@@ -55,6 +61,9 @@ pub struct BlobParams {
     pub noise_ratio: f32,
     /// The half-size of the window the grain is measured in, pixels.
     pub noise_radius: f32,
+    /// The least ratio of the smaller to the larger curvature at the
+    /// blob's centre (`0..=1`; 1 is a disc, 0 a straight valley).
+    pub min_roundness: f32,
 }
 
 impl Default for BlobParams {
@@ -66,6 +75,7 @@ impl Default for BlobParams {
             min_contrast: 0.06,
             noise_ratio: 10.0,
             noise_radius: 12.0,
+            min_roundness: 0.35,
         }
     }
 }
@@ -89,7 +99,12 @@ pub fn dark_blobs(img: &GrayF, params: &BlobParams) -> Vec<Blob> {
             r0 * (r1 / r0).powf(t) / std::f32::consts::SQRT_2
         })
         .collect();
-    let responses: Vec<GrayF> = sigmas.iter().map(|&s| normalised_log(img, s)).collect();
+    let blurred: Vec<GrayF> = sigmas.iter().map(|&s| gaussian_blur(img, s)).collect();
+    let responses: Vec<GrayF> = blurred
+        .iter()
+        .zip(&sigmas)
+        .map(|(g, &s)| normalised_log(g, s))
+        .collect();
     let smooth = gaussian_blur(img, 1.0);
     let fine = GrayF::from_fn(w, h, |x, y| img.get(x, y) - smooth.get(x, y));
     let thresholds: Vec<f32> = responses
@@ -117,7 +132,7 @@ pub fn dark_blobs(img: &GrayF, params: &BlobParams) -> Vec<Blob> {
                         })
                     })
                 });
-                if is_max {
+                if is_max && roundness(&blurred[k], x, y) >= params.min_roundness {
                     candidates.push((v, x, y, sigmas[k] * std::f32::consts::SQRT_2));
                 }
             }
@@ -153,11 +168,11 @@ pub fn dark_blobs(img: &GrayF, params: &BlobParams) -> Vec<Blob> {
     kept
 }
 
-/// `σ² ∇²(G_σ ∗ I)`: positive at the centre of a dark blob (a bright blob
-/// of the inverted image, whose Laplacian is the negative of this).
-fn normalised_log(img: &GrayF, sigma: f32) -> GrayF {
-    let g = gaussian_blur(img, sigma);
-    let (w, h) = (img.width(), img.height());
+/// `σ² ∇²g` of `g = G_σ ∗ I`: positive at the centre of a dark blob (a
+/// bright blob of the inverted image, whose Laplacian is the negative of
+/// this).
+fn normalised_log(g: &GrayF, sigma: f32) -> GrayF {
+    let (w, h) = (g.width(), g.height());
     let s2 = sigma * sigma;
     GrayF::from_fn(w, h, |x, y| {
         let (x, y) = (x as isize, y as isize);
@@ -170,6 +185,25 @@ fn normalised_log(img: &GrayF, sigma: f32) -> GrayF {
         // A dark blob is a pit of the image: its Laplacian is positive there.
         s2 * lap
     })
+}
+
+/// How round a pit of the blurred image `g` is at the inner pixel
+/// `(x, y)`: the smaller eigenvalue of its Hessian over the larger, by
+/// central differences. 1 for a disc, near 0 along a valley, negative at a
+/// saddle, 0 where it is not a pit at all.
+fn roundness(g: &GrayF, x: usize, y: usize) -> f32 {
+    let at = |dx: isize, dy: isize| g.get((x as isize + dx) as usize, (y as isize + dy) as usize);
+    let c = at(0, 0);
+    let hxx = at(-1, 0) + at(1, 0) - 2.0 * c;
+    let hyy = at(0, -1) + at(0, 1) - 2.0 * c;
+    let hxy = 0.25 * (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1));
+    let mean = 0.5 * (hxx + hyy);
+    let spread = (0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy).sqrt();
+    let (big, small) = (mean + spread, mean - spread);
+    if big <= 0.0 {
+        return 0.0;
+    }
+    small / big
 }
 
 /// The median and the median absolute deviation of `v`.
@@ -291,6 +325,55 @@ mod tests {
             blobs.iter().all(|b| (b.x - 80.0).hypot(b.y - 50.0) > 6.0),
             "{blobs:?}"
         );
+    }
+
+    #[test]
+    fn a_crease_is_not_beaded_with_freckles() {
+        // A dark line 2 px wide across the skin, with gentle bumps along it
+        // (a crease, a lash line, the gaps between teeth), and one round spot
+        // of the same depth beside it.
+        let mut img = skin(&[(60.0, 70.0, 2.0, 0.15)], 0.01);
+        for y in 0..img.height() {
+            for x in 0..img.width() {
+                let bump = 0.03 * (x as f32 * 0.7).sin();
+                let across = (y as f32 + 0.5 - 30.0).abs();
+                let v = img.get(x, y) - (0.15 + bump) * (1.5 - across).clamp(0.0, 1.0);
+                img.set(x, y, v);
+            }
+        }
+        let blobs = dark_blobs(&img, &BlobParams::default());
+        assert!(
+            blobs.iter().all(|b| (b.y - 30.0).abs() > 4.0),
+            "blobs on the line: {blobs:?}"
+        );
+        assert!(
+            blobs.iter().any(|b| (b.x - 60.0).hypot(b.y - 70.0) < 1.5),
+            "the spot is lost: {blobs:?}"
+        );
+        // Without the roundness test the line is beaded.
+        let any = BlobParams {
+            min_roundness: f32::NEG_INFINITY,
+            ..BlobParams::default()
+        };
+        assert!(dark_blobs(&img, &any)
+            .iter()
+            .any(|b| (b.y - 30.0).abs() <= 4.0));
+    }
+
+    #[test]
+    fn roundness_is_one_for_a_pit_and_zero_along_a_valley() {
+        let pit = GrayF::from_fn(9, 9, |x, y| {
+            let (dx, dy) = (x as f32 - 4.0, y as f32 - 4.0);
+            dx * dx + dy * dy
+        });
+        let valley = GrayF::from_fn(9, 9, |_, y| (y as f32 - 4.0).powi(2));
+        let saddle = GrayF::from_fn(9, 9, |x, y| {
+            (y as f32 - 4.0).powi(2) - (x as f32 - 4.0).powi(2)
+        });
+        assert!((roundness(&pit, 4, 4) - 1.0).abs() < 1e-6);
+        assert!(roundness(&valley, 4, 4).abs() < 1e-6);
+        assert!(roundness(&saddle, 4, 4) < 0.0);
+        assert_eq!(roundness(&GrayF::from_fn(3, 3, |_, _| 0.5), 1, 1), 0.0);
     }
 
     #[test]
