@@ -94,7 +94,8 @@ fn jittered(cubics: &[Cubic], amp: f32, rng: &mut SplitMix) -> Vec<Cubic> {
 /// taken at the segment's ends and thirds; it is multiplied by the taper
 /// profile `√(min(1, s / (taper·L), (L − s) / (taper·L)))` along the arc
 /// length `s` (each term only at a free end): blunt like a pen set down
-/// and lifted, not a needle. An end that is not free is rounded, so lines
+/// and lifted, not a needle. The tips keep `tip` of the width (see
+/// [`LINE_TIP`], [`HAIR_TIP`]). An end that is not free is rounded, so lines
 /// that meet at a junction join without a notch. The command structure
 /// depends only on the number of segments and which ends are free, so the
 /// outlines of a stroke's two ends in a morph interpolate.
@@ -102,6 +103,7 @@ fn tapered_outline(
     cubics: &[Cubic],
     width: impl Fn(usize, f32) -> f32,
     taper: f32,
+    tip: f32,
     free: [bool; 2],
 ) -> Option<SubPath> {
     let n = cubics.len();
@@ -124,8 +126,7 @@ fn tapered_outline(
         if taper > 0.0 && free[1] {
             f = f.min((total - s) / ramp);
         }
-        // A hair of width at the tips keeps them visible when rasterized.
-        f.clamp(0.0, 1.0).sqrt().max(0.08)
+        f.clamp(0.0, 1.0).sqrt().max(tip)
     };
     let normals = break_normals(cubics, false);
     // Half widths at each segment's ends and thirds.
@@ -172,6 +173,16 @@ fn tapered_outline(
         closed: true,
     })
 }
+
+/// The width kept at the free tips of a line-layer stroke, as a fraction
+/// of its width there: a pen set down and lifted leaves a visible end, and
+/// a needle tip would lose a short crease (a nose wing, the corner of an
+/// eye) to the anti-aliasing at most of its length.
+const LINE_TIP: f32 = 0.4;
+
+/// The width kept at the tips of tapered detail strokes and hatch lines:
+/// a hair, which keeps them visible when rasterized.
+const HAIR_TIP: f32 = 0.08;
 
 /// The outline of a closed stroke of varying width: its two offset loops,
 /// the outer one way round and the inner the other, so a non-zero fill
@@ -471,7 +482,7 @@ fn stroke_item(stroke: &Stroke, style: &Style, rng: &mut SplitMix) -> Option<Ite
     let cubics = jittered(&stroke.fit.segments, d.jitter, rng);
     let (path, paint) = if d.taper > 0.0 && !stroke.closed {
         (
-            tapered_outline(&cubics, |_, _| d.width, d.taper, stroke.free_ends)?,
+            tapered_outline(&cubics, |_, _| d.width, d.taper, HAIR_TIP, stroke.free_ends)?,
             Paint::Fill { even_odd: false },
         )
     } else {
@@ -507,6 +518,7 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
             &stroke.fit.segments,
             width,
             l.taper,
+            LINE_TIP,
             stroke.free_ends,
         )?]
     };
@@ -592,7 +604,7 @@ fn hatch_layer(scene: &Scene, style: &Style) -> Option<Layer> {
                     .windows(2)
                     .map(|w| Cubic::line(w[0], w[1]))
                     .collect();
-                tapered_outline(&cubics, |_, _| width, taper, [true; 2])
+                tapered_outline(&cubics, |_, _| width, taper, HAIR_TIP, [true; 2])
             })
             .collect();
         (paths, Paint::Fill { even_odd: false })
@@ -801,7 +813,7 @@ mod tests {
 
     #[test]
     fn taper_narrows_towards_free_ends_only() {
-        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, [true; 2]).unwrap();
+        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, HAIR_TIP, [true; 2]).unwrap();
         assert!(sp.closed);
         let w = widths_at_breaks(&sp);
         // The ramp is a quarter of the 100 px length: full width from 25 px
@@ -811,15 +823,22 @@ mod tests {
             assert!(close(*got, want, 1e-4), "widths {w:?}");
         }
         // Between tip and ramp's end the profile is the square root.
-        let half = tapered_outline(&straight(), |_, _| 2.0, 0.5, [true; 2]).unwrap();
+        let half = tapered_outline(&straight(), |_, _| 2.0, 0.5, HAIR_TIP, [true; 2]).unwrap();
         let w = widths_at_breaks(&half);
         assert!(close(w[1], 2.0 * 0.5f32.sqrt(), 1e-4), "widths {w:?}");
         assert!(close(w[2], 2.0, 1e-4), "widths {w:?}");
+        // A line-layer stroke keeps 0.4 of its width at the tips.
+        let pen = tapered_outline(&straight(), |_, _| 2.0, 0.25, LINE_TIP, [true; 2]).unwrap();
+        let w = widths_at_breaks(&pen);
+        assert!(
+            close(w[0], 0.8, 1e-4) && close(w[4], 0.8, 1e-4),
+            "widths {w:?}"
+        );
     }
 
     #[test]
     fn a_joined_end_keeps_its_width_and_is_rounded() {
-        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, [true, false]).unwrap();
+        let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, HAIR_TIP, [true, false]).unwrap();
         let w = widths_at_breaks(&sp);
         assert!(close(w[0], 0.16, 1e-4), "widths {w:?}");
         assert!(close(w[4], 2.0, 1e-4), "widths {w:?}");
@@ -849,7 +868,7 @@ mod tests {
     #[test]
     fn no_taper_gives_constant_width() {
         for free in [[true; 2], [false; 2]] {
-            let sp = tapered_outline(&straight(), |_, _| 2.0, 0.0, free).unwrap();
+            let sp = tapered_outline(&straight(), |_, _| 2.0, 0.0, HAIR_TIP, free).unwrap();
             let w = widths_at_breaks(&sp);
             assert!(w.iter().all(|&v| close(v, 2.0, 1e-4)), "{free:?}: {w:?}");
         }
