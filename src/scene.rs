@@ -70,6 +70,9 @@ pub struct SceneDot {
     /// The mark's radius, photo pixels; 0 for one drawn at the style's dot
     /// radius.
     pub r: f32,
+    /// How much of it is drawn (`0..=1`, scaling its radius): 1 but where a
+    /// morph makes it vanish on the way.
+    pub weight: f32,
 }
 
 /// One boundary of the two-tone illustration, fitted: closed as traced, or
@@ -219,6 +222,7 @@ pub fn build_scene(
                 [d.x + c, d.y + c]
             },
             r: d.r,
+            weight: 1.0,
         })
         .collect();
     let regions = fitted_regions(two_tone, min_area, params, open_at_border);
@@ -385,6 +389,7 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
             window: None,
             at: centre(p),
             r: 0.0,
+            weight: 1.0,
         })
         .collect();
     // The fills are the drawing's solid areas: drawn filled by a style with

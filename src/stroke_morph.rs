@@ -327,7 +327,18 @@ pub fn morph_scenes(
                 &mut singles,
                 coherent,
             );
-            loose.extend(singles.into_iter().map(|(p, q)| (s.window, p, q)));
+            // A single sample of a line-layer stroke, where it tore, fades
+            // where it is, as the rest of the stroke fades on its way: a
+            // torn stroke's samples flying one by one would draw dotted
+            // trails across the in-betweens. One of line art or of a detail
+            // line travels at its size.
+            loose.extend(singles.into_iter().map(|(p, q)| {
+                if coherent {
+                    (s.window, p, p, 0.0)
+                } else {
+                    (s.window, p, q, 1.0)
+                }
+            }));
             for e in ends {
                 let fixed = Stroke {
                     window: s.window,
@@ -397,9 +408,14 @@ pub fn morph_scenes(
                 )
             })
             .collect();
-        for (window, p, q) in loose {
-            let dot = |at| SceneDot { window, at, r: 0.0 };
-            dots.push((dot(p), dot(q)));
+        for (window, p, q, arrives) in loose {
+            let dot = |at, weight| SceneDot {
+                window,
+                at,
+                r: 0.0,
+                weight,
+            };
+            dots.push((dot(p, 1.0), dot(q, arrives)));
         }
         for (fixed, moved) in dots {
             push_ends(pass, fixed, moved, &mut start.dots, &mut end.dots);
@@ -483,6 +499,7 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .zip(&b.dots)
             .map(|(x, y)| SceneDot {
                 at: lerp_point(x.at, y.at, t),
+                weight: x.weight + t * (y.weight - x.weight),
                 ..*x
             })
             .collect(),
@@ -567,12 +584,14 @@ mod tests {
             window: None,
             at: [9.5, 7.5],
             r: 1.0,
+            weight: 1.0,
         });
         // Outside the frame: ignored, not wrapped or clamped.
         s.dots.push(SceneDot {
             window: None,
             at: [-0.5, 3.0],
             r: 0.0,
+            weight: 1.0,
         });
         s.solids
             .push(region(vec![[0.5, 7.5], [12.0, 7.5], [0.5, 20.0]]));
@@ -715,6 +734,7 @@ mod tests {
             window: Some(WindowName::LE),
             at: [20.5, 11.5],
             r: 0.0,
+            weight: 1.0,
         };
         assert_eq!(pair.start.dots[0], dot);
         assert_eq!(
@@ -827,6 +847,7 @@ mod tests {
             window: Some(WindowName::RE),
             at: [70.5, 45.5],
             r: 1.5,
+            weight: 1.0,
         });
         a.regions.push(region(square(62, 10, 10)));
         a.solids.push(region(square(4, 48, 6)));
@@ -837,6 +858,7 @@ mod tests {
             window: Some(WindowName::RE),
             at: [72.5, 47.5],
             r: 0.0,
+            weight: 1.0,
         });
         b.regions.push(region(square(60, 8, 14)));
         b.solids.push(region(square(4, 46, 8)));
@@ -997,6 +1019,33 @@ mod tests {
         }
         let first = &pair.start.strokes[0];
         assert!(first.strength.as_ref().unwrap().iter().all(|&v| v == 0.5));
+    }
+
+    #[test]
+    fn a_torn_line_layer_stroke_fades_its_single_samples_in_place() {
+        // A line-layer stroke midway between two lines of B, the left half
+        // nearest the upper one and the right half the lower: where its
+        // targets flip it tears, and what is left of a sample alone fades
+        // where it is instead of flying across.
+        let mut a = Scene::empty(50, 90);
+        let mut la = Stroke::detail(row(45, 0, 49), false);
+        la.strength = Some(vec![0.5; 50]);
+        a.strokes.push(la);
+        let mut b = Scene::empty(50, 90);
+        for (y, x0, x1) in [(5, 0, 23), (85, 26, 49)] {
+            let mut lb = Stroke::detail(row(y, x0, x1), false);
+            lb.strength = Some(vec![0.5; x1 - x0 + 1]);
+            b.strokes.push(lb);
+        }
+        let pair = morph(&a, &b, RegionMotion::Fade);
+        let n = pair.from_a.dots;
+        assert!(n > 0, "no single sample: {:?}", pair.start.strokes.len());
+        for (s, e) in pair.start.dots[..n].iter().zip(&pair.end.dots[..n]) {
+            assert_eq!((s.weight, e.weight), (1.0, 0.0));
+            assert_eq!(s.at, e.at);
+        }
+        let half = lerp_scene(&pair, 0.5);
+        assert!(half.dots[..n].iter().all(|d| d.weight == 0.5));
     }
 
     #[test]

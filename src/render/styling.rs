@@ -697,7 +697,8 @@ fn stroke_layers(scene: &Scene, style: &Style) -> (Vec<Layer>, usize) {
                 items.push(Item {
                     paths: vec![circle(
                         dot.at,
-                        style.detail.dot_radius.max(FRECKLE_SIZE * dot.r),
+                        dot.weight.clamp(0.0, 1.0)
+                            * style.detail.dot_radius.max(FRECKLE_SIZE * dot.r),
                     )],
                     paint: Paint::Fill { even_odd: false },
                     color: rgb(style.detail.color),
@@ -1086,6 +1087,37 @@ mod tests {
             }
         }
         assert!(across_hole >= 2 * 6, "{across_hole} pieces beside the hole");
+    }
+
+    #[test]
+    fn a_dot_is_drawn_at_its_weight_of_the_radius() {
+        let mut s = Scene::empty(40, 20);
+        for (x, weight) in [(10.0, 1.0), (30.0, 0.5)] {
+            s.dots.push(crate::scene::SceneDot {
+                window: None,
+                at: [x, 10.0],
+                r: 0.0,
+                weight,
+            });
+        }
+        let style = Style::default();
+        let d = style_scene(&s, &style);
+        // A circle's width: the span of its cubics' end points across x.
+        let widths: Vec<f32> = d
+            .layers
+            .iter()
+            .flat_map(|l| &l.items)
+            .flat_map(|i| &i.paths)
+            .map(|p| {
+                let xs: Vec<f32> = p.cubics().map(|c| c.p0[0]).collect();
+                xs.iter().copied().fold(f32::MIN, f32::max)
+                    - xs.iter().copied().fold(f32::MAX, f32::min)
+            })
+            .collect();
+        let r = style.detail.dot_radius;
+        assert_eq!(widths.len(), 2, "{widths:?}");
+        assert!(close(widths[0], 2.0 * r, 1e-4), "{widths:?} for {r}");
+        assert!(close(widths[1], r, 1e-4), "{widths:?} for {r}");
     }
 
     #[test]
