@@ -500,7 +500,7 @@ pub const FRECKLE_FACE: f32 = 320.0;
 
 /// Freckles and moles on the face: small dark blobs inside the face box
 /// (grown by 10 %), each of freckle size (0.4–1.3 % of the face width in
-/// radius), clearly darker than the skin around it and standing out from
+/// radius), round, clearly darker than the skin around it and standing out from
 /// the texture around it (see [`crate::raster::blobs`]: in hair or stubble
 /// the ring around a blob is as busy as the blob), and not on a line the
 /// line layer draws (within [`FRECKLE_CLEARANCE`]: an eye, a nostril, a

@@ -1,6 +1,8 @@
 //! The stroke-mode morph: every stroke, region boundary and dot of portrait
 //! A travels to the nearest ink of B, and every one of B comes from the
-//! nearest ink of A, as whole curves rather than scattered pixels.
+//! nearest ink of A, as whole curves rather than scattered pixels (a
+//! line-layer stroke's samples that a split leaves alone stay where they
+//! are and fade out).
 //!
 //! Each A stroke's samples `p` move to `f(p)`, the nearest ink pixel of B by
 //! the exact feature transform; the moved samples are refitted with the
@@ -28,7 +30,9 @@ use crate::scene::{Region, Scene, SceneDot, Stroke};
 pub struct ScenePair {
     /// The first frame: A's curves, and B's curves collapsed onto A's ink.
     pub start: Scene,
-    /// The last frame: A's curves moved onto B's ink, and B's curves.
+    /// The last frame: A's curves moved onto B's ink (but for the lone
+    /// samples of torn line-layer strokes, which stay and fade out), and
+    /// B's curves.
     pub end: Scene,
     /// How many items of each list come from A (the rest come from B).
     pub from_a: Counts,
@@ -916,7 +920,11 @@ mod tests {
         for (k, (x, y)) in s.dots.iter().zip(&e.dots).enumerate() {
             assert_eq!((x.window, x.r), (y.window, y.r));
             let moved = if k < n.dots { (y, &ink_b) } else { (x, &ink_a) };
-            assert!(on_ink(moved.1, moved.0.at), "dot {k}");
+            // A dot that fades out stays where it was instead.
+            assert!(
+                moved.0.weight == 0.0 || on_ink(moved.1, moved.0.at),
+                "dot {k}"
+            );
         }
         // A region that stays still is the same at both ends.
         let still = morph(&a, &b, RegionMotion::Fade);

@@ -190,7 +190,7 @@ fn normalised_log(g: &GrayF, sigma: f32) -> GrayF {
 /// How round a pit of the blurred image `g` is at the inner pixel
 /// `(x, y)`: the smaller eigenvalue of its Hessian over the larger, by
 /// central differences. 1 for a disc, near 0 along a valley, negative at a
-/// saddle, 0 where it is not a pit at all.
+/// saddle, −∞ where it is not a pit at all.
 fn roundness(g: &GrayF, x: usize, y: usize) -> f32 {
     let at = |dx: isize, dy: isize| g.get((x as isize + dx) as usize, (y as isize + dy) as usize);
     let c = at(0, 0);
@@ -201,7 +201,7 @@ fn roundness(g: &GrayF, x: usize, y: usize) -> f32 {
     let spread = (0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy).sqrt();
     let (big, small) = (mean + spread, mean - spread);
     if big <= 0.0 {
-        return 0.0;
+        return f32::NEG_INFINITY;
     }
     small / big
 }
@@ -370,10 +370,17 @@ mod tests {
         let saddle = GrayF::from_fn(9, 9, |x, y| {
             (y as f32 - 4.0).powi(2) - (x as f32 - 4.0).powi(2)
         });
+        // A valley and a saddle turned 45°: only the mixed derivative sees
+        // them.
+        let diagonal = GrayF::from_fn(9, 9, |x, y| (x as f32 - y as f32).powi(2));
+        let twisted = GrayF::from_fn(9, 9, |x, y| (x as f32 - 4.0) * (y as f32 - 4.0));
         assert!((roundness(&pit, 4, 4) - 1.0).abs() < 1e-6);
         assert!(roundness(&valley, 4, 4).abs() < 1e-6);
+        assert!(roundness(&diagonal, 4, 4).abs() < 1e-6);
         assert!(roundness(&saddle, 4, 4) < 0.0);
-        assert_eq!(roundness(&GrayF::from_fn(3, 3, |_, _| 0.5), 1, 1), 0.0);
+        assert!((roundness(&twisted, 4, 4) + 1.0).abs() < 1e-6);
+        let flat = GrayF::from_fn(3, 3, |_, _| 0.5);
+        assert_eq!(roundness(&flat, 1, 1), f32::NEG_INFINITY);
     }
 
     #[test]

@@ -838,6 +838,44 @@ mod tests {
     }
 
     #[test]
+    fn a_line_layer_stroke_keeps_its_pen_tip() {
+        // A straight line of full strength, free at both ends, in the
+        // line-drawing style: its tips are 0.4 of its widest.
+        let samples: Vec<Point> = (0..=100).map(|x| [x as f32, 10.0]).collect();
+        let mut stroke = Stroke::detail(samples, false);
+        stroke.strength = Some(vec![1.0; 101]);
+        stroke.free_ends = [true; 2];
+        let mut s = Scene::empty(120, 20);
+        s.strokes.push(stroke);
+        let style = crate::style::builtin("line-drawing").unwrap();
+        let d = style_scene(&s, &style);
+        let paths: Vec<&SubPath> = d
+            .layers
+            .iter()
+            .flat_map(|l| &l.items)
+            .flat_map(|i| &i.paths)
+            .collect();
+        assert_eq!(paths.len(), 1);
+        let spread_at = |x: f32| {
+            let ys: Vec<f32> = ends(paths[0])
+                .into_iter()
+                .filter(|p| (p[0] - x).abs() < 1e-3)
+                .map(|p| p[1])
+                .collect();
+            ys.iter().copied().fold(f32::MIN, f32::max)
+                - ys.iter().copied().fold(f32::MAX, f32::min)
+        };
+        let w = style.lines.width_max;
+        for x in [0.0, 100.0] {
+            assert!(
+                close(spread_at(x), LINE_TIP * w, 1e-3),
+                "tip at {x}: {} of {w}",
+                spread_at(x)
+            );
+        }
+    }
+
+    #[test]
     fn a_joined_end_keeps_its_width_and_is_rounded() {
         let sp = tapered_outline(&straight(), |_, _| 2.0, 0.25, HAIR_TIP, [true, false]).unwrap();
         let w = widths_at_breaks(&sp);
