@@ -160,11 +160,30 @@ pub enum AnimationError {
 struct Part {
     pair: ScenePair,
     fade: Option<(f32, f32)>,
-    /// The part styled at both ends, when the two have one structure
-    /// (every item a counterpart whose paths interpolate): its in-betweens
-    /// are then these interpolated, as the animated SVG and Lottie play
-    /// them, not styled again frame by frame.
-    ends: Option<(Drawing, Drawing)>,
+    /// The part styled at both ends (what the vector outputs write).
+    ends: (Drawing, Drawing),
+    /// Whether the two ends have one structure (every item a counterpart
+    /// whose paths interpolate): the in-betweens are then the ends
+    /// interpolated, as the animated SVG and Lottie play them, not styled
+    /// again frame by frame.
+    lerps: bool,
+}
+
+impl Part {
+    /// The part of `pair` with `fade`, its ends styled with `style`.
+    fn new(pair: ScenePair, fade: Option<(f32, f32)>, style: &Style) -> Part {
+        let ends = (
+            style_scene(&pair.start, style),
+            style_scene(&pair.end, style),
+        );
+        let lerps = ends.0.interpolates_to(&ends.1);
+        Part {
+            pair,
+            fade,
+            ends,
+            lerps,
+        }
+    }
 }
 
 /// One leg, from one keyframe to the next.
@@ -246,17 +265,12 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Si
 /// morph, with the line layer's solid areas (and the regions, when they
 /// fade) of A fading out and B's fading in under the moving strokes; or,
 /// with `crossfade`, A's half fading out and B's fading in.
-fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool) -> Vec<Part> {
+fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool, style: &Style) -> Vec<Part> {
     use Side::*;
-    let part = |pair, fade| Part {
-        pair,
-        fade,
-        ends: Option::None,
-    };
     if crossfade {
         return vec![
-            part(subset(pair, A, A, A, A), Some((1.0, 0.0))),
-            part(subset(pair, B, B, B, B), Some((0.0, 1.0))),
+            Part::new(subset(pair, A, A, A, A), Some((1.0, 0.0)), style),
+            Part::new(subset(pair, B, B, B, B), Some((0.0, 1.0)), style),
         ];
     }
     let (fading, moving) = if motion == RegionMotion::Fade {
@@ -265,13 +279,13 @@ fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool) -> Vec<Part> {
         ((None, None), All)
     };
     let mut out = vec![
-        part(subset(pair, None, fading.0, None, A), Some((1.0, 0.0))),
-        part(subset(pair, None, fading.1, None, B), Some((0.0, 1.0))),
-        part(subset(pair, All, moving, All, None), Option::None),
+        (subset(pair, None, fading.0, None, A), Some((1.0, 0.0))),
+        (subset(pair, None, fading.1, None, B), Some((0.0, 1.0))),
+        (subset(pair, All, moving, All, None), Option::None),
     ];
     // A part with nothing in it draws nothing: leave it out.
-    out.retain(|p| {
-        let s = &p.pair.start;
+    out.retain(|(p, _): &(ScenePair, _)| {
+        let s = &p.start;
         !(s.strokes.is_empty()
             && s.regions.is_empty()
             && s.dots.is_empty()
@@ -279,9 +293,11 @@ fn parts(pair: &ScenePair, motion: RegionMotion, crossfade: bool) -> Vec<Part> {
             && s.tone.is_none())
     });
     if out.is_empty() {
-        out.push(part(pair.clone(), Option::None));
+        out.push((pair.clone(), Option::None));
     }
-    out
+    out.into_iter()
+        .map(|(p, fade)| Part::new(p, fade, style))
+        .collect()
 }
 
 fn with_opacity(mut d: Drawing, f: f32) -> Drawing {
@@ -485,15 +501,7 @@ impl Animation {
                 } else {
                     let pair = morph_scenes(&keys[i], &keys[i + 1], opts.metric, &params, motion)
                         .map_err(|e| morph_err(i, e))?;
-                    let mut parts = parts(&pair, motion, opts.crossfade);
-                    for p in &mut parts {
-                        let (a, b) = (
-                            style_scene(&p.pair.start, style),
-                            style_scene(&p.pair.end, style),
-                        );
-                        p.ends = a.interpolates_to(&b).then_some((a, b));
-                    }
-                    parts
+                    parts(&pair, motion, opts.crossfade, style)
                 };
                 Ok(Leg { parts, pixels })
             })
@@ -600,10 +608,8 @@ impl Animation {
     fn frame_drawing(&self, leg: usize, t: f32) -> Drawing {
         let mut merged: Option<Drawing> = None;
         for p in &self.legs[leg].parts {
-            let d = match &p.ends {
-                Some((a, b)) => a.lerp(b, t),
-                None => None,
-            };
+            let (a, b) = &p.ends;
+            let d = p.lerps.then(|| a.lerp(b, t)).flatten();
             let d = d.unwrap_or_else(|| style_scene(&lerp_scene(&p.pair, t), &self.style));
             let d = match p.fade {
                 Some((o0, o1)) => with_opacity(d, o0 + t * (o1 - o0)),
@@ -929,16 +935,7 @@ impl Animation {
             .map(|l| {
                 l.parts
                     .iter()
-                    .map(|p| {
-                        let (a, b) = match &p.ends {
-                            Some((a, b)) => (a.clone(), b.clone()),
-                            None => (
-                                style_scene(&p.pair.start, &self.style),
-                                style_scene(&p.pair.end, &self.style),
-                            ),
-                        };
-                        (a, b, p.fade)
-                    })
+                    .map(|p| (p.ends.0.clone(), p.ends.1.clone(), p.fade))
                     .collect()
             })
             .collect())

@@ -23,8 +23,7 @@
 
 use serde::{Serialize, Serializer};
 
-use super::drawing::same_structure;
-use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
+use super::drawing::{same_structure, Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
 use super::smil::{merged, MorphPart, RepeatMode};
 
 /// Timing of a Lottie animation.

@@ -181,8 +181,7 @@ pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), 
             ExtendedColorType::L8,
         )
     } else {
-        let rgb = px.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]);
-        (rgb.collect(), ExtendedColorType::Rgb8)
+        (to_rgb(pixmap).into_raw(), ExtendedColorType::Rgb8)
     };
     out.clear();
     let compression = if fast {
