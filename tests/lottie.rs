@@ -192,16 +192,13 @@ fn stickers_read_back_and_are_refused_beyond_telegrams_limits() {
     );
     assert!(!long.exists());
 
-    // The line drawing fits once its points are rounded to whole pixels.
+    // The line drawing fits: its visible outlines in tenths of a pixel or,
+    // if that is too big, everything in whole pixels.
     let lines = dir.join("lines.tgs");
     run(&["animate", a, b, "--quiet", "-o", lines.to_str().unwrap()]);
     assert!(std::fs::metadata(&lines).unwrap().len() <= 64 * 1024);
     let text = gunzip(&lines);
     check(&text, 60.0, (512, 512), 121.0);
-    assert!(
-        !String::from_utf8_lossy(&text).contains(".5,"),
-        "whole pixels"
-    );
 
     // Too large: pen-and-ink's hatching has more paths than 64 KB hold.
     let big = dir.join("ink.tgs");

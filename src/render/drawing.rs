@@ -54,6 +54,37 @@ impl SubPath {
         })
     }
 
+    /// The area it encloses, square pixels, positive when it turns
+    /// clockwise on screen (y down); curves are flattened into eight chords
+    /// (a straight segment's are exact), a fraction of a percent off.
+    /// Cost: linear in the segments.
+    pub fn signed_area(&self) -> f64 {
+        let mut area = 0.0f64;
+        let mut chord = |p: [f32; 2], q: [f32; 2]| {
+            area += p[0] as f64 * q[1] as f64 - q[0] as f64 * p[1] as f64;
+        };
+        for c in self.cubics() {
+            let mut last = c.p0;
+            for k in 1..=8 {
+                let r = c.eval(k as f32 / 8.0);
+                chord(last, r);
+                last = r;
+            }
+        }
+        let end = self.segs.last().map_or(self.start, |s| match *s {
+            Seg::Line(p) | Seg::Cubic(_, _, p) => p,
+        });
+        chord(end, self.start);
+        area / 2.0
+    }
+
+    /// Whether it is closed and encloses under a hundredth of a square
+    /// pixel, so a fill of it paints nothing: a stroke's outline collapsed
+    /// to its centre line, where the stroke has faded or not yet grown.
+    pub fn encloses_nothing(&self) -> bool {
+        self.closed && self.signed_area().abs() < 0.01
+    }
+
     /// A polyline (or polygon, when closed) sub-path; `None` when empty.
     pub fn from_points(points: &[Point], closed: bool) -> Option<SubPath> {
         let (&start, rest) = points.split_first()?;
@@ -365,15 +396,35 @@ pub fn path_data(paths: &[SubPath]) -> String {
 /// point to within half a step with no drift along the path.
 /// Cost: linear in the segments.
 pub fn path_data_at(paths: &[SubPath], decimals: u32) -> String {
+    path_data_coarse(paths, decimals, |_| false)
+}
+
+/// [`path_data_at`], except that the sub-paths for which `whole(i)` holds
+/// (by index) have their points rounded to whole pixels: for an animation
+/// keyframe where a sub-path draws nothing (a stroke's outline collapsed
+/// to its centre line as it fades), whose position is seen only scaled by
+/// how far the in-between is from it, and then on a line that thin. Still
+/// relative to the rounded positions, so nothing drifts; the command list
+/// is the same. Cost: linear in the segments.
+pub fn path_data_coarse(paths: &[SubPath], decimals: u32, whole: impl Fn(usize) -> bool) -> String {
     let decimals = decimals.min(4);
     let scale = 10f64.powi(decimals as i32);
-    let q = |p: Point| [steps(p[0], scale), steps(p[1], scale)];
+    let unit = 10i64.pow(decimals);
+    let round = |p: Point, whole: bool| {
+        if whole {
+            [steps(p[0], 1.0) * unit, steps(p[1], 1.0) * unit]
+        } else {
+            [steps(p[0], scale), steps(p[1], scale)]
+        }
+    };
     let mut w = PathWriter {
         decimals,
         ..PathWriter::default()
     };
     let mut cur = [0i64, 0];
-    for sp in paths {
+    for (i, sp) in paths.iter().enumerate() {
+        let coarse = whole(i);
+        let q = |p: Point| round(p, coarse);
         let start = q(sp.start);
         w.command('m');
         w.pair([start[0] - cur[0], start[1] - cur[1]]);

@@ -346,6 +346,21 @@ impl Fit {
         steps: 10.0,
     };
 
+    /// The fit for one keyframe of a morphing sub-path: whole canvas
+    /// pixels where it encloses nothing (a stroke faded to its centre
+    /// line), which is seen only on the way, thin, and with the rounding
+    /// scaled down by the interpolation (as the animated SVG does).
+    fn at(self, sp: &SubPath) -> Fit {
+        if sp.encloses_nothing() {
+            Fit {
+                steps: self.steps.min(1.0),
+                ..self
+            }
+        } else {
+            self
+        }
+    }
+
     /// The point in steps of the canvas.
     fn q(&self, p: [f32; 2]) -> [i64; 2] {
         let t = |v: f32, d: f64| {
@@ -494,7 +509,7 @@ fn item_groups(a: &Item, b: &Item, c: Clock, fit: Fit, out: &mut Vec<Shape>) {
             .zip(&b.paths)
             .map(|(pa, pb)| {
                 let fold = returns_to_start(pa) && returns_to_start(pb);
-                let (ba, bb) = (bezier(pa, fold, fit), bezier(pb, fold, fit));
+                let (ba, bb) = (bezier(pa, fold, fit.at(pa)), bezier(pb, fold, fit.at(pb)));
                 Shape::Path {
                     ks: if ba == bb {
                         fixed(ba)
@@ -700,8 +715,7 @@ pub fn lottie_json(legs: &[Vec<MorphPart>], timing: LottieTiming) -> String {
 /// to a tenth of a canvas pixel, or, when that is over 64 KB gzipped, to
 /// whole canvas pixels (every point within half a pixel of the 512×512
 /// canvas; control points too, so an outline a pixel or two wide thickens
-/// and thins by up to a pixel: a line drawing of the bundled pair then
-/// fits). Errors: no legs, longer than 3 s, over 64 KB gzipped even at
+/// and thins by up to a pixel). Errors: no legs, longer than 3 s, over 64 KB gzipped even at
 /// whole pixels. Cost: one or two documents and gzip passes.
 pub fn tgs(legs: &[Vec<MorphPart>], timing: LottieTiming) -> Result<Vec<u8>, TgsError> {
     if legs.is_empty() {
@@ -903,6 +917,45 @@ mod tests {
         );
     }
 
+    /// A stroke's outline keyed where it fills a quad and where it has
+    /// collapsed onto its centre line: the first keyframe keeps tenths of a
+    /// pixel, the collapsed one is in whole pixels, with the same vertex
+    /// count.
+    #[test]
+    fn a_collapsed_outline_is_keyed_in_whole_pixels() {
+        let quad = |pts: &[[f32; 2]]| Item {
+            paths: vec![SubPath::from_points(pts, true).unwrap()],
+            paint: Paint::Fill { even_odd: false },
+            ..stroke(&[[0.0, 0.0]])
+        };
+        let a = drawing(vec![quad(&[
+            [1.26, 1.0],
+            [5.0, 1.0],
+            [5.0, 2.36],
+            [1.26, 2.36],
+        ])]);
+        let b = drawing(vec![quad(&[
+            [10.26, 4.0],
+            [14.71, 4.0],
+            [14.71, 4.0],
+            [10.26, 4.0],
+        ])]);
+        let doc = parse(&lottie_json(
+            &[vec![(a, b, None)]],
+            timing(10, RepeatMode::Loop),
+        ));
+        let ps = paths(&doc);
+        let k = &ps[0].1["k"];
+        assert_eq!(
+            k[0]["s"][0]["v"],
+            serde_json::json!([[1.3, 1], [5, 1], [5, 2.4], [1.3, 2.4]])
+        );
+        assert_eq!(
+            k[1]["s"][0]["v"],
+            serde_json::json!([[10, 4], [15, 4], [15, 4], [10, 4]])
+        );
+    }
+
     #[test]
     fn legs_show_only_in_their_own_frames_and_ping_pong_plays_them_back() {
         let a = drawing(vec![stroke(&[[0.0, 1.0], [10.0, 1.0]])]);
@@ -1041,6 +1094,49 @@ mod tests {
         assert_eq!(tgs(&[], timing(1, RepeatMode::Loop)), Err(TgsError::Empty));
         let big = TgsError::TooLarge { bytes: 80_000 }.to_string();
         assert!(big.contains("78.1 KB") && big.contains("two-tone"), "{big}");
+    }
+
+    /// Strokes too many for 64 KB at tenths of a pixel, few enough at
+    /// whole pixels: the sticker is written at whole pixels.
+    #[test]
+    fn a_sticker_too_big_at_tenths_is_written_at_whole_pixels() {
+        let mut seed = 7u32;
+        let mut next = move || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let mut strokes = |n: usize| -> Drawing {
+            drawing(
+                (0..n)
+                    .map(|_| {
+                        let pts: Vec<[f32; 2]> =
+                            (0..4).map(|_| [40.0 * next(), 20.0 * next()]).collect();
+                        stroke(&pts)
+                    })
+                    .collect(),
+            )
+        };
+        let (a, b) = (strokes(1400), strokes(1400));
+        let legs = vec![vec![(a, b, None)]];
+        let at = |steps: f64| {
+            let mut doc = document(&legs, timing(60, RepeatMode::Loop), Some((TGS_SIZE, steps)));
+            doc.tgs = Some(1);
+            super::super::svg::gzip(&serde_json::to_string(&doc).unwrap()).len()
+        };
+        assert!(at(10.0) > TGS_MAX_BYTES && at(1.0) <= TGS_MAX_BYTES);
+        let gz = tgs(&legs, timing(60, RepeatMode::Loop)).unwrap();
+        assert!(gz.len() <= TGS_MAX_BYTES);
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(&gz[..]), &mut text)
+            .unwrap();
+        let doc = parse(&text);
+        for (_, ks) in paths(&doc) {
+            for key in ks["k"].as_array().unwrap() {
+                for p in key["s"][0]["v"].as_array().unwrap() {
+                    assert!(p.as_array().unwrap().iter().all(|c| c.is_i64()), "{p}");
+                }
+            }
+        }
     }
 
     #[test]

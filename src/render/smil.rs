@@ -8,7 +8,7 @@ use svg::node::element::{Animate, Group, Rectangle};
 use svg::Document;
 
 use super::drawing::{
-    hex, path_data, push_num, same_structure, Drawing, Item, Paint, Seg, SubPath,
+    hex, path_data_coarse, push_num, same_structure, Drawing, Item, Paint, SubPath,
 };
 use super::svg::item_path;
 
@@ -207,7 +207,7 @@ fn opacity_str(v: f32) -> String {
 /// matches; otherwise both, cross-fading.
 fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
     if same_structure(&a.paths, &b.paths) {
-        let (da, db) = (path_data(&a.paths), path_data(&b.paths));
+        let (da, db) = (keyframe_data(&a.paths), keyframe_data(&b.paths));
         let p = item_path(a);
         if da == db {
             return g.add(p);
@@ -220,6 +220,17 @@ fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
             .set("opacity", "0")
             .add(animate("opacity", "0", &opacity_str(b.opacity), t));
     g.add(fade_out).add(fade_in)
+}
+
+/// The path data of one keyframe of a morphing path: tenths of a pixel,
+/// but whole pixels for the sub-paths that enclose nothing there (a line
+/// that has faded to its centre line, or has not yet grown from it). Such
+/// a line is seen only on the way, where its width is what the other
+/// end's weight gives it and the rounding is scaled down by the same
+/// interpolation, so at half way a line half as wide is off by at most a
+/// quarter of a pixel. About a third fewer characters for those sub-paths.
+fn keyframe_data(paths: &[SubPath]) -> String {
+    path_data_coarse(paths, 1, |i| paths[i].encloses_nothing())
 }
 
 /// How an item may share one `<path>` with its neighbours, if it may: as
@@ -260,41 +271,17 @@ fn same_way(a: &[SubPath], b: &[SubPath]) -> Option<i8> {
         if !sp.closed {
             return None;
         }
-        let area = signed_area(sp);
-        // Under a hundredth of a square pixel: no ink to cancel.
-        if area.abs() < 0.01 {
+        // No ink to cancel.
+        if sp.encloses_nothing() {
             continue;
         }
-        let s = if area > 0.0 { 1 } else { -1 };
+        let s = if sp.signed_area() > 0.0 { 1 } else { -1 };
         if sign != 0 && s != sign {
             return None;
         }
         sign = s;
     }
     (sign != 0).then_some(sign)
-}
-
-/// The area a closed sub-path encloses, square pixels, positive when it
-/// turns clockwise on screen (y down); curves are flattened into eight
-/// chords (a straight segment's are exact), a fraction of a percent off.
-fn signed_area(sp: &SubPath) -> f64 {
-    let mut area = 0.0f64;
-    let mut chord = |p: [f32; 2], q: [f32; 2]| {
-        area += p[0] as f64 * q[1] as f64 - q[0] as f64 * p[1] as f64;
-    };
-    for c in sp.cubics() {
-        let mut last = c.p0;
-        for k in 1..=8 {
-            let r = c.eval(k as f32 / 8.0);
-            chord(last, r);
-            last = r;
-        }
-    }
-    let end = sp.segs.last().map_or(sp.start, |s| match *s {
-        Seg::Line(p) | Seg::Cubic(_, _, p) => p,
-    });
-    chord(end, sp.start);
-    area / 2.0
 }
 
 /// The item pairs of a layer with each run of consecutive mergeable items
@@ -434,6 +421,31 @@ mod tests {
             paint: Paint::Fill { even_odd: false },
             ..stroke(0.0, 1.0)
         }
+    }
+
+    /// A keyframe writes a sub-path that encloses ink in tenths of a pixel
+    /// and one collapsed to a line (a faded stroke's outline) in whole
+    /// pixels, with the same command list as the other end's.
+    #[test]
+    fn a_collapsed_outline_is_written_in_whole_pixels() {
+        let quad = |pts: [[f32; 2]; 4]| SubPath::from_points(&pts, true).unwrap();
+        let inked = quad([[1.23, 1.0], [5.0, 1.0], [5.0, 2.34], [1.23, 2.34]]);
+        // There and back along one line: no area.
+        let collapsed = quad([[10.26, 4.0], [14.71, 4.0], [14.71, 4.0], [10.26, 4.0]]);
+        let d = keyframe_data(&[inked.clone(), collapsed.clone()]);
+        assert_eq!(d, "m1.2 1 3.8 0 0 1.3-3.8 0zm8.8 3 5 0 0 0-5 0z");
+        // Alone, the inked one reads as `path_data` writes it.
+        assert_eq!(
+            keyframe_data(std::slice::from_ref(&inked)),
+            path_data_coarse(&[inked], 1, |_| false)
+        );
+        let fine = path_data_coarse(std::slice::from_ref(&collapsed), 1, |_| false);
+        let commands = |d: &str| {
+            d.chars()
+                .filter(|c| c.is_ascii_alphabetic())
+                .collect::<String>()
+        };
+        assert_eq!(commands(&keyframe_data(&[collapsed])), commands(&fine));
     }
 
     #[test]
