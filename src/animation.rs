@@ -172,9 +172,9 @@ struct Part {
 impl Part {
     /// The part of `pair` with `fade`, its ends styled with `style`.
     fn new(pair: ScenePair, fade: Option<(f32, f32)>, style: &Style) -> Part {
-        let ends = (
-            style_scene(&pair.start, style),
-            style_scene(&pair.end, style),
+        let ends = rayon::join(
+            || style_scene(&pair.start, style),
+            || style_scene(&pair.end, style),
         );
         let lerps = ends.0.interpolates_to(&ends.1);
         Part {

@@ -302,143 +302,195 @@ pub fn morph_scenes(
             b_height: b.height as usize,
         });
     }
-    let ink_a = ink_raster(a);
-    let ink_b = ink_raster(b);
-    let ft_b = feature_transform_metric(&ink_b, metric).map_err(|_| MorphError::NoInkB)?;
-    let ft_a = feature_transform_metric(&ink_a, metric).map_err(|_| MorphError::NoInkA)?;
-
-    let mut start = Scene {
-        tone: a.tone.clone(),
-        ..Scene::empty(a.width, a.height)
-    };
-    let mut end = Scene {
-        tone: b.tone.clone(),
-        ..start.clone()
-    };
+    let (ink_a, ink_b) = (ink_raster(a), ink_raster(b));
+    // The two directions are independent: they run side by side, and are
+    // joined in order, so the result is the same on any number of threads.
+    let (ft_b, ft_a) = rayon::join(
+        || feature_transform_metric(&ink_b, metric),
+        || feature_transform_metric(&ink_a, metric),
+    );
+    let ft_b = ft_b.map_err(|_| MorphError::NoInkB)?;
+    let ft_a = ft_a.map_err(|_| MorphError::NoInkA)?;
     // Pass 0 moves A's curves onto B; pass 1 brings B's curves from A.
-    let mut from_a = Counts::default();
-    for (pass, (src, ft)) in [(a, &ft_b), (b, &ft_a)].into_iter().enumerate() {
-        let mut loose = Vec::new();
-        for s in &src.strokes {
-            let mut singles = Vec::new();
-            let coherent = s.strength.is_some();
-            let ends = move_chain(
-                &s.samples,
-                &s.fit,
-                s.closed,
-                ft,
-                params,
-                &mut singles,
-                coherent,
-            );
-            // A single sample of a line-layer stroke, where it tore, fades
-            // where it is, as the rest of the stroke fades on its way: a
-            // torn stroke's samples flying one by one would draw dotted
-            // trails across the in-betweens. One of line art or of a detail
-            // line travels at its size.
-            loose.extend(singles.into_iter().map(|(p, q)| {
-                if coherent {
-                    (s.window, p, p, 0.0)
-                } else {
-                    (s.window, p, q, 1.0)
-                }
-            }));
-            for e in ends {
-                let fixed = Stroke {
-                    window: s.window,
-                    length: s.length,
-                    closed: e.closed,
-                    strength: s.strength.as_deref().map(|v| e.take(v)),
-                    free_ends: e.free_ends(s.free_ends, s.samples.len(), s.closed),
-                    weight: s.weight,
-                    samples: e.fixed_samples,
-                    fit: e.fixed.clone(),
-                };
-                // A line of the line layer hands its weight over: it is
-                // drawn at no width where it arrives in the other
-                // portrait, whose own line there takes over, so the first
-                // frame is exactly A and the last exactly B.
-                let moved = Stroke {
-                    samples: e.moved_samples,
-                    fit: moved_fit(&e.fixed, e.moved),
-                    weight: if fixed.strength.is_some() { 0.0 } else { 1.0 },
-                    ..fixed.clone()
-                };
-                push_ends(pass, fixed, moved, &mut start.strokes, &mut end.strokes);
-            }
-        }
-        for r in &src.regions {
-            if motion == RegionMotion::Fade {
-                start.regions.push(r.clone());
-                end.regions.push(r.clone());
-                continue;
-            }
-            // A one-sample piece of an outline draws nothing: it is dropped.
-            let mut singles = Vec::new();
-            let ends = move_chain(
-                &r.samples,
-                &r.fit,
-                r.closed,
-                ft,
-                params,
-                &mut singles,
-                false,
-            );
-            for e in ends {
-                let fixed = Region {
-                    hole: r.hole,
-                    closed: e.closed,
-                    samples: e.fixed_samples,
-                    fit: e.fixed.clone(),
-                };
-                let moved = Region {
-                    samples: e.moved_samples,
-                    fit: moved_fit(&e.fixed, e.moved),
-                    ..fixed.clone()
-                };
-                push_ends(pass, fixed, moved, &mut start.regions, &mut end.regions);
-            }
-        }
-        let mut dots: Vec<(SceneDot, SceneDot)> = src
-            .dots
-            .iter()
-            .map(|d| {
-                (
-                    *d,
-                    SceneDot {
-                        at: nearest(ft, d.at),
-                        ..*d
-                    },
-                )
-            })
-            .collect();
-        for (window, p, q, arrives) in loose {
-            let dot = |at, weight| SceneDot {
-                window,
-                at,
-                r: 0.0,
-                weight,
-            };
-            dots.push((dot(p, 1.0), dot(q, arrives)));
-        }
-        for (fixed, moved) in dots {
-            push_ends(pass, fixed, moved, &mut start.dots, &mut end.dots);
-        }
-        // Solid areas stay where they are, for the caller to cross-fade.
-        for r in &src.solids {
-            start.solids.push(r.clone());
-            end.solids.push(r.clone());
-        }
-        if pass == 0 {
-            from_a = Counts {
-                strokes: start.strokes.len(),
-                regions: start.regions.len(),
-                dots: start.dots.len(),
-                solids: start.solids.len(),
-            };
+    let (mut from, to) = rayon::join(
+        || pass(0, a, &ft_b, params, motion),
+        || pass(1, b, &ft_a, params, motion),
+    );
+    let from_a = Counts {
+        strokes: from.start.strokes.len(),
+        regions: from.start.regions.len(),
+        dots: from.start.dots.len(),
+        solids: from.start.solids.len(),
+    };
+    from.start.append(to.start);
+    from.end.append(to.end);
+    let start = Scene {
+        tone: a.tone.clone(),
+        ..from.start.into_scene(a.width, a.height)
+    };
+    let end = Scene {
+        tone: b.tone.clone(),
+        ..from.end.into_scene(a.width, a.height)
+    };
+    Ok(ScenePair { start, end, from_a })
+}
+
+/// The items of one pass at the morph's two ends, in scene order.
+#[derive(Default)]
+struct Items {
+    strokes: Vec<Stroke>,
+    regions: Vec<Region>,
+    dots: Vec<SceneDot>,
+    solids: Vec<Region>,
+}
+
+impl Items {
+    fn append(&mut self, mut other: Items) {
+        self.strokes.append(&mut other.strokes);
+        self.regions.append(&mut other.regions);
+        self.dots.append(&mut other.dots);
+        self.solids.append(&mut other.solids);
+    }
+
+    fn into_scene(self, width: u32, height: u32) -> Scene {
+        Scene {
+            strokes: self.strokes,
+            regions: self.regions,
+            dots: self.dots,
+            solids: self.solids,
+            ..Scene::empty(width, height)
         }
     }
-    Ok(ScenePair { start, end, from_a })
+}
+
+/// What one pass puts at the start and at the end of the morph.
+#[derive(Default)]
+struct Halves {
+    start: Items,
+    end: Items,
+}
+
+/// One direction of the morph: pass 0 moves A's items (`src`) onto B's
+/// ink through B's feature transform `ft`, pass 1 brings B's from A's.
+fn pass(
+    pass: usize,
+    src: &Scene,
+    ft: &FeatureTransform,
+    params: &FitParams,
+    motion: RegionMotion,
+) -> Halves {
+    let mut out = Halves::default();
+    let (start, end) = (&mut out.start, &mut out.end);
+    let mut loose = Vec::new();
+    for s in &src.strokes {
+        let mut singles = Vec::new();
+        let coherent = s.strength.is_some();
+        let ends = move_chain(
+            &s.samples,
+            &s.fit,
+            s.closed,
+            ft,
+            params,
+            &mut singles,
+            coherent,
+        );
+        // A single sample of a line-layer stroke, where it tore, fades
+        // where it is, as the rest of the stroke fades on its way: a
+        // torn stroke's samples flying one by one would draw dotted
+        // trails across the in-betweens. One of line art or of a detail
+        // line travels at its size.
+        loose.extend(singles.into_iter().map(|(p, q)| {
+            if coherent {
+                (s.window, p, p, 0.0)
+            } else {
+                (s.window, p, q, 1.0)
+            }
+        }));
+        for e in ends {
+            let fixed = Stroke {
+                window: s.window,
+                length: s.length,
+                closed: e.closed,
+                strength: s.strength.as_deref().map(|v| e.take(v)),
+                free_ends: e.free_ends(s.free_ends, s.samples.len(), s.closed),
+                weight: s.weight,
+                samples: e.fixed_samples,
+                fit: e.fixed.clone(),
+            };
+            // A line of the line layer hands its weight over: it is
+            // drawn at no width where it arrives in the other
+            // portrait, whose own line there takes over, so the first
+            // frame is exactly A and the last exactly B.
+            let moved = Stroke {
+                samples: e.moved_samples,
+                fit: moved_fit(&e.fixed, e.moved),
+                weight: if fixed.strength.is_some() { 0.0 } else { 1.0 },
+                ..fixed.clone()
+            };
+            push_ends(pass, fixed, moved, &mut start.strokes, &mut end.strokes);
+        }
+    }
+    for r in &src.regions {
+        if motion == RegionMotion::Fade {
+            start.regions.push(r.clone());
+            end.regions.push(r.clone());
+            continue;
+        }
+        // A one-sample piece of an outline draws nothing: it is dropped.
+        let mut singles = Vec::new();
+        let ends = move_chain(
+            &r.samples,
+            &r.fit,
+            r.closed,
+            ft,
+            params,
+            &mut singles,
+            false,
+        );
+        for e in ends {
+            let fixed = Region {
+                hole: r.hole,
+                closed: e.closed,
+                samples: e.fixed_samples,
+                fit: e.fixed.clone(),
+            };
+            let moved = Region {
+                samples: e.moved_samples,
+                fit: moved_fit(&e.fixed, e.moved),
+                ..fixed.clone()
+            };
+            push_ends(pass, fixed, moved, &mut start.regions, &mut end.regions);
+        }
+    }
+    let mut dots: Vec<(SceneDot, SceneDot)> = src
+        .dots
+        .iter()
+        .map(|d| {
+            (
+                *d,
+                SceneDot {
+                    at: nearest(ft, d.at),
+                    ..*d
+                },
+            )
+        })
+        .collect();
+    for (window, p, q, arrives) in loose {
+        let dot = |at, weight| SceneDot {
+            window,
+            at,
+            r: 0.0,
+            weight,
+        };
+        dots.push((dot(p, 1.0), dot(q, arrives)));
+    }
+    for (fixed, moved) in dots {
+        push_ends(pass, fixed, moved, &mut start.dots, &mut end.dots);
+    }
+    // Solid areas stay where they are, for the caller to cross-fade.
+    start.solids.extend(src.solids.iter().cloned());
+    end.solids.extend(src.solids.iter().cloned());
+    out
 }
 
 /// Appends one item's two ends: pass 0 moves A's items (fixed at the
