@@ -32,7 +32,7 @@ use crate::morph::{
 use crate::portrait::{fit_params, Portrait};
 use crate::raster::dt::Metric;
 use crate::raster::luma::luma_of;
-use crate::raster::{Bitmap, GrayF};
+use crate::raster::{round_u8, Bitmap, GrayF};
 use crate::render::coverage::{render_frame, Coverage, LumaCanvas, Surface};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
@@ -632,8 +632,9 @@ impl Animation {
                 let mix = |c: f32| {
                     let c = c.clamp(0.0, 1.0);
                     let ch = |i: usize| {
-                        (self.paper[i] as f32 + c * (self.ink[i] as f32 - self.paper[i] as f32))
-                            .round() as u8
+                        round_u8(
+                            self.paper[i] as f32 + c * (self.ink[i] as f32 - self.paper[i] as f32),
+                        )
                     };
                     [ch(0), ch(1), ch(2)]
                 };
@@ -648,8 +649,18 @@ impl Animation {
                     }
                     Shade::Grey => {
                         frame_grey_into(c, t, &mut canvas.grey);
+                        // Most of a frame is bare paper, and the ink
+                        // saturates: only the grey between is mixed.
+                        let (paper, ink) = (mix(0.0), mix(1.0));
                         for (k, &g) in canvas.grey.as_slice().iter().enumerate() {
-                            surface.set(k, mix(g));
+                            let px = if g <= 0.0 {
+                                paper
+                            } else if g >= 1.0 {
+                                ink
+                            } else {
+                                mix(g)
+                            };
+                            surface.set(k, px);
                         }
                     }
                 }

@@ -31,7 +31,7 @@
 //! no allocation per point (the `_into` variants reuse the canvas).
 
 use crate::raster::dt::{feature_transform_metric, DtError, FeatureTransform, Metric};
-use crate::raster::{Bitmap, GrayF};
+use crate::raster::{floor, Bitmap, GrayF};
 
 /// The straight-line correspondences `L` between the ink of two drawings of
 /// the same size.
@@ -346,7 +346,7 @@ pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
         }
     };
     for [x, y] in frame_points_at(c, t) {
-        let (x0, y0) = (x.floor(), y.floor());
+        let (x0, y0) = (floor(x), floor(y));
         let (fx, fy) = (x - x0, y - y0);
         add(x0, y0, (1.0 - fx) * (1.0 - fy));
         add(x0 + 1.0, y0, fx * (1.0 - fy));

@@ -19,6 +19,7 @@ use tiny_skia::{FillRule, Pixmap};
 use super::drawing::{Drawing, Item, Paint, Seg, SubPath};
 use super::paint::{build_path, sk_stroke};
 use crate::lines::bezier::Point;
+use crate::raster::floor;
 use crate::raster::luma::luma_of;
 
 /// How far a chord of a flattened curve may stray from the curve, pixels.
@@ -474,22 +475,6 @@ fn add_item(item: &Item, cov: &mut Coverage) {
 fn add_stroke(paths: &[SubPath], stroke: &tiny_skia::Stroke, cov: &mut Coverage) {
     if let Some(outline) = build_path(paths).and_then(|p| p.stroke(stroke, 1.0)) {
         cov.sk_path(&outline);
-    }
-}
-
-/// `x.floor()` without the library call it compiles to on a baseline
-/// x86-64 (no SSE4.1 rounding instruction), for the coordinates a canvas
-/// holds.
-#[inline]
-fn floor(x: f32) -> f32 {
-    if x.abs() >= 8_388_608.0 {
-        return x;
-    }
-    let t = x as i32 as f32;
-    if t > x {
-        t - 1.0
-    } else {
-        t
     }
 }
 
