@@ -207,7 +207,7 @@ fn opacity_str(v: f32) -> String {
 /// matches; otherwise both, cross-fading.
 fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
     if same_structure(&a.paths, &b.paths) {
-        let (da, db) = (keyframe_data(&a.paths), keyframe_data(&b.paths));
+        let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
         let p = item_path(a);
         if da == db {
             return g.add(p);
