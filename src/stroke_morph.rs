@@ -285,8 +285,9 @@ fn moved_fit(fixed: &Fit, moved: Vec<Cubic>) -> Fit {
 
 /// Builds the two ends of the morph from A to B. Both scenes must have the
 /// same size and some ink. `params` is used to fit the pieces of split
-/// strokes; `motion` says whether region boundaries move or stay. Cost: two feature transforms, O(pixels), plus the refits,
-/// linear in the samples.
+/// strokes; `motion` says whether region boundaries move or stay. Cost:
+/// two feature transforms, O(pixels), plus the refits, linear in the
+/// samples; the two directions run in parallel.
 pub fn morph_scenes(
     a: &Scene,
     b: &Scene,

@@ -715,8 +715,9 @@ pub fn lottie_json(legs: &[Vec<MorphPart>], timing: LottieTiming) -> String {
 /// to a tenth of a canvas pixel, or, when that is over 64 KB gzipped, to
 /// whole canvas pixels (every point within half a pixel of the 512×512
 /// canvas; control points too, so an outline a pixel or two wide thickens
-/// and thins by up to a pixel). Errors: no legs, longer than 3 s, over 64 KB gzipped even at
-/// whole pixels. Cost: one or two documents and gzip passes.
+/// and thins by up to a pixel); collapsed outlines are at whole pixels
+/// either way. Errors: no legs, longer than 3 s, over 64 KB gzipped even
+/// at whole pixels. Cost: one or two documents and gzip passes.
 pub fn tgs(legs: &[Vec<MorphPart>], timing: LottieTiming) -> Result<Vec<u8>, TgsError> {
     if legs.is_empty() {
         return Err(TgsError::Empty);
