@@ -27,7 +27,8 @@ use super::track::{chain_length, track};
 use crate::face::Rect;
 use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
-    fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, FdogParams, FlowParams,
+    fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, Fdog, FdogParams,
+    FlowParams,
 };
 use crate::raster::resize::{enlarge, shrink};
 use crate::raster::thin::thin;
@@ -175,8 +176,10 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
         grow(&seeds, &weak)
     };
     // Iterated FDoG: the lines kept are pasted onto the photo as black and
-    // the filter runs again with the same flow, which joins broken lines.
-    let mut he = flow_dog(&work, &flow, &params.fdog);
+    // the filter runs again with the same flow, which joins broken lines;
+    // away from the lines the photo is unchanged, and so is the response.
+    let first = Fdog::new(&work, &flow, &params.fdog);
+    let mut he = first.he.clone();
     let mut ink = lines_of(&he);
     for _ in 1..params.passes.max(1) {
         let pasted = GrayF::from_fn(ww as usize, wh as usize, |x, y| {
@@ -186,7 +189,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
                 work.get(x, y)
             }
         });
-        he = flow_dog(&pasted, &flow, &params.fdog);
+        he = first.pasted(&pasted, &ink, &flow, &params.fdog);
         ink = lines_of(&he);
     }
     let mut strength = GrayF::from_fn(he.width(), he.height(), |x, y| line_strength(he.get(x, y)));

@@ -346,8 +346,88 @@ impl Plane {
 /// `2⌈3σm⌉` streamline steps along it per pixel (11 and 18 at the
 /// defaults), two `f32` planes.
 pub fn flow_dog(img: &GrayF, flow: &TangentFlow, params: &FdogParams) -> GrayF {
-    let hg = dog_across(img, flow, params.sigma_c, params.rho);
-    integrate_along(&hg, flow, params.sigma_m)
+    Fdog::new(img, flow, params).he
+}
+
+/// An FDoG with its intermediate `H_g` kept, so that the FDoG of the same
+/// image with a few pixels changed (lines pasted on it) can be computed
+/// near them only ([`Fdog::pasted`]).
+#[derive(Clone, Debug)]
+pub struct Fdog {
+    /// `H_g`, the DoG across the flow ([`dog_across`]).
+    pub hg: GrayF,
+    /// `H_e`, the response ([`flow_dog`]).
+    pub he: GrayF,
+}
+
+impl Fdog {
+    /// The FDoG of `img` along `flow`, as [`flow_dog`]. Cost: as
+    /// [`flow_dog`], and the two planes kept.
+    pub fn new(img: &GrayF, flow: &TangentFlow, params: &FdogParams) -> Fdog {
+        let hg = dog_across(img, flow, params.sigma_c, params.rho);
+        let he = integrate_along(&hg, flow, params.sigma_m, None);
+        Fdog { hg, he }
+    }
+
+    /// `H_e` of `img`, which is the image this FDoG was made of (with the
+    /// same flow and parameters) except at the `changed` pixels: exactly
+    /// [`flow_dog`] of `img`, computed only where the filters reach a
+    /// changed pixel and copied elsewhere. A DoG sample reads the image
+    /// within `⌈3σs⌉ + 1` pixels on each axis, a streamline `H_g` within
+    /// `⌈3σm⌉ + 1`; beyond the sum nothing it reads has changed, and the
+    /// arithmetic is the same, so neither is the result. Cost: the FDoG's
+    /// per pixel near the changes, two box dilations, O(pixels).
+    pub fn pasted(
+        &self,
+        img: &GrayF,
+        changed: &Bitmap,
+        flow: &TangentFlow,
+        params: &FdogParams,
+    ) -> GrayF {
+        let across = (3.0 * 1.6 * params.sigma_c).ceil().max(1.0) as usize + 2;
+        let along = (3.0 * params.sigma_m).ceil().max(0.0) as usize + 2;
+        let near_hg = dilated(changed, across);
+        let near_he = dilated(&near_hg, along);
+        let hg = dog_across_at(
+            img,
+            flow,
+            params.sigma_c,
+            params.rho,
+            Some((&near_hg, &self.hg)),
+        );
+        integrate_along(&hg, flow, params.sigma_m, Some((&near_he, &self.he)))
+    }
+}
+
+/// The pixels within `r` of `b`'s ink on both axes (a dilation by a
+/// `(2r + 1)²` square), by running counts along rows, then columns.
+/// Cost: O(pixels).
+fn dilated(b: &Bitmap, r: usize) -> Bitmap {
+    let (w, h) = (b.width(), b.height());
+    let mut rows = Bitmap::new(w, h);
+    for y in 0..h {
+        spread(w, r, |x| b.get(x, y), |x, v| rows.set(x, y, v));
+    }
+    let mut out = Bitmap::new(w, h);
+    for x in 0..w {
+        spread(h, r, |y| rows.get(x, y), |y, v| out.set(x, y, v));
+    }
+    out
+}
+
+/// Along a line of `n` pixels, whether any of `get` is set within `r`
+/// of each, by a count slid along: O(n) whatever `r`.
+fn spread(n: usize, r: usize, get: impl Fn(usize) -> bool, mut set: impl FnMut(usize, bool)) {
+    let mut count: usize = (0..r.min(n)).map(|i| get(i) as usize).sum();
+    for i in 0..n {
+        if i + r < n {
+            count += get(i + r) as usize;
+        }
+        if i > r {
+            count -= get(i - r - 1) as usize;
+        }
+        set(i, count > 0);
+    }
 }
 
 /// Iterated FDoG: after each pass the lines found are pasted back onto the
@@ -359,7 +439,8 @@ pub fn flow_dog_iterated(
     params: &FdogParams,
     passes: usize,
 ) -> GrayF {
-    let mut he = flow_dog(img, flow, params);
+    let first = Fdog::new(img, flow, params);
+    let mut he = first.he.clone();
     for _ in 1..passes {
         let ink = fdog_lines(&he, params.tau);
         let pasted = GrayF::from_fn(img.width(), img.height(), |x, y| {
@@ -369,7 +450,7 @@ pub fn flow_dog_iterated(
                 img.get(x, y)
             }
         });
-        he = flow_dog(&pasted, flow, params);
+        he = first.pasted(&pasted, &ink, flow, params);
     }
     he
 }
@@ -378,6 +459,18 @@ pub fn flow_dog_iterated(
 /// direction), on grey levels `0..=255`, each Gaussian normalised over the
 /// samples that fall inside the image.
 pub fn dog_across(img: &GrayF, flow: &TangentFlow, sigma_c: f32, rho: f32) -> GrayF {
+    dog_across_at(img, flow, sigma_c, rho, None)
+}
+
+/// [`dog_across`], computed only where `only`'s mask is set and copied
+/// from its plane elsewhere.
+fn dog_across_at(
+    img: &GrayF,
+    flow: &TangentFlow,
+    sigma_c: f32,
+    rho: f32,
+    only: Option<(&Bitmap, &GrayF)>,
+) -> GrayF {
     let (w, h) = (img.width(), img.height());
     let mut out = GrayF::new(w, h);
     if w == 0 || h == 0 {
@@ -399,6 +492,12 @@ pub fn dog_across(img: &GrayF, flow: &TangentFlow, sigma_c: f32, rho: f32) -> Gr
     rows.for_each(|(y, orow)| {
         let (ftx, fty) = (&flow.tx[y * w..(y + 1) * w], &flow.ty[y * w..(y + 1) * w]);
         for (x, o) in orow.iter_mut().enumerate() {
+            if let Some((mask, prev)) = only {
+                if !mask.get(x, y) {
+                    *o = prev.get(x, y);
+                    continue;
+                }
+            }
             let (nx, ny) = (fty[x], -ftx[x]);
             let (px, py) = (x as f32, y as f32);
             let (x0, y0) = (px - tf * nx, py - tf * ny);
@@ -436,7 +535,15 @@ pub fn dog_across(img: &GrayF, flow: &TangentFlow, sigma_c: f32, rho: f32) -> Gr
 /// the tangent and `H_g` are read at the nearest pixel (as Kang's code
 /// does), the tangent flipped whenever it would turn the streamline back;
 /// a streamline stops at the border or at a zero tangent.
-pub fn integrate_along(hg: &GrayF, flow: &TangentFlow, sigma_m: f32) -> GrayF {
+///
+/// With `only`, it is computed where the mask is set and copied from the
+/// plane elsewhere.
+pub fn integrate_along(
+    hg: &GrayF,
+    flow: &TangentFlow,
+    sigma_m: f32,
+    only: Option<(&Bitmap, &GrayF)>,
+) -> GrayF {
     let (w, h) = (hg.width(), hg.height());
     let mut out = GrayF::new(w, h);
     if w == 0 || h == 0 {
@@ -468,7 +575,8 @@ pub fn integrate_along(hg: &GrayF, flow: &TangentFlow, sigma_m: f32) -> GrayF {
                         vy: sign * c[1],
                         cx: c[0],
                         cy: c[1],
-                        alive: c[0] != 0.0 || c[1] != 0.0,
+                        alive: (c[0] != 0.0 || c[1] != 0.0)
+                            && only.is_none_or(|(mask, _)| mask.get(x, y)),
                     };
                 }
                 // Every streamline of the row takes its k-th step before any
@@ -502,8 +610,11 @@ pub fn integrate_along(hg: &GrayF, flow: &TangentFlow, sigma_m: f32) -> GrayF {
                     }
                 }
             }
-            for (o, ws) in orow.iter_mut().zip(&wsum) {
-                *o /= ws;
+            for (x, (o, ws)) in orow.iter_mut().zip(&wsum).enumerate() {
+                match only {
+                    Some((mask, prev)) if !mask.get(x, y) => *o = prev.get(x, y),
+                    _ => *o /= ws,
+                }
             }
         },
     );
@@ -587,6 +698,61 @@ mod tests {
         let he = flow_dog(img, &flow, &FdogParams::default());
         let ink = fdog_lines(&he, FdogParams::default().tau);
         (he, ink)
+    }
+
+    /// An FDoG of a picture with lines pasted on it, computed only near
+    /// them, is the FDoG of the pasted picture bit for bit, at the default
+    /// scales and at wider ones; and far from the paste nothing changed.
+    #[test]
+    fn a_pasted_fdog_is_the_fdog_of_the_pasted_picture() {
+        let mut seed = 11u32;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            (seed % 1000) as f32 / 1000.0
+        };
+        let base = disc(90, 70, 30.0, 35.0, 14.0);
+        let img = GrayF::from_fn(90, 70, |x, y| base.get(x, y) + 0.05 * noise());
+        // A short stroke pasted in the left part, nothing on the right.
+        let ink = Bitmap::from_fn(90, 70, |x, y| (10..30).contains(&x) && (y == 12 || y == 13));
+        let pasted = GrayF::from_fn(
+            90,
+            70,
+            |x, y| if ink.get(x, y) { 0.0 } else { img.get(x, y) },
+        );
+        let flow = tangent_flow(&img, &FlowParams::default());
+        for params in [
+            FdogParams::default(),
+            FdogParams {
+                sigma_c: 1.7,
+                sigma_m: 4.2,
+                ..FdogParams::default()
+            },
+        ] {
+            let first = Fdog::new(&img, &flow, &params);
+            let got = first.pasted(&pasted, &ink, &flow, &params);
+            let want = flow_dog(&pasted, &flow, &params);
+            assert_eq!(got.as_slice(), want.as_slice());
+            // The response did change near the paste, and not at the far side.
+            assert_ne!(got.get(20, 14), first.he.get(20, 14));
+            assert_eq!(got.get(80, 60), first.he.get(80, 60));
+        }
+    }
+
+    #[test]
+    fn a_dilation_reaches_r_pixels_on_each_axis() {
+        let mut b = Bitmap::new(12, 9);
+        b.set(5, 4, true);
+        let d = dilated(&b, 2);
+        for y in 0..9usize {
+            for x in 0..12usize {
+                let near = x.abs_diff(5) <= 2 && y.abs_diff(4) <= 2;
+                assert_eq!(d.get(x, y), near, "{x},{y}");
+            }
+        }
+        assert_eq!(dilated(&b, 0), b);
+        assert_eq!(dilated(&b, 50).count_ink(), 12 * 9);
     }
 
     fn disc(w: usize, h: usize, cx: f32, cy: f32, r: f32) -> GrayF {
