@@ -173,6 +173,16 @@ impl Ends {
         }
     }
 
+    /// The piece's samples and fit where it is drawn, then where it goes
+    /// (a refit that could not be made stands still, see [`moved_fit`]).
+    fn shapes(self) -> [(Vec<Point>, Fit); 2] {
+        let moved = moved_fit(&self.fixed, self.moved);
+        [
+            (self.fixed_samples, self.fixed),
+            (self.moved_samples, moved),
+        ]
+    }
+
     /// A per-sample attribute of the chain, restricted to this piece.
     fn take(&self, values: &[f32]) -> Vec<f32> {
         match &self.index {
@@ -408,23 +418,29 @@ fn pass(
             }
         }));
         for e in ends {
+            let strength = s.strength.as_deref().map(|v| e.take(v));
+            let (closed, free_ends) = (
+                e.closed,
+                e.free_ends(s.free_ends, s.samples.len(), s.closed),
+            );
+            let [(samples, fit), (to_samples, to_fit)] = e.shapes();
             let fixed = Stroke {
                 window: s.window,
                 length: s.length,
-                closed: e.closed,
-                strength: s.strength.as_deref().map(|v| e.take(v)),
-                free_ends: e.free_ends(s.free_ends, s.samples.len(), s.closed),
+                closed,
+                strength,
+                free_ends,
                 weight: s.weight,
-                samples: e.fixed_samples,
-                fit: e.fixed.clone(),
+                samples,
+                fit,
             };
             // A line of the line layer hands its weight over: it is
             // drawn at no width where it arrives in the other
             // portrait, whose own line there takes over, so the first
             // frame is exactly A and the last exactly B.
             let moved = Stroke {
-                samples: e.moved_samples,
-                fit: moved_fit(&e.fixed, e.moved),
+                samples: to_samples,
+                fit: to_fit,
                 weight: if fixed.strength.is_some() { 0.0 } else { 1.0 },
                 ..fixed.clone()
             };
@@ -449,17 +465,15 @@ fn pass(
             false,
         );
         for e in ends {
-            let fixed = Region {
+            let closed = e.closed;
+            let [(samples, fit), (to_samples, to_fit)] = e.shapes();
+            let region = |samples, fit| Region {
                 hole: r.hole,
-                closed: e.closed,
-                samples: e.fixed_samples,
-                fit: e.fixed.clone(),
+                closed,
+                samples,
+                fit,
             };
-            let moved = Region {
-                samples: e.moved_samples,
-                fit: moved_fit(&e.fixed, e.moved),
-                ..fixed.clone()
-            };
+            let (fixed, moved) = (region(samples, fit), region(to_samples, to_fit));
             push_ends(pass, fixed, moved, &mut start.regions, &mut end.regions);
         }
     }

@@ -17,7 +17,7 @@ use crate::scene::Scene;
 use crate::style::Style;
 
 use super::hatch::hatch;
-use super::styling::hatch_params;
+use super::styling::{dot_radius, hatch_params};
 
 /// One pen stroke: a polyline, pixels (or millimetres once placed).
 pub type Polyline = Vec<Point>;
@@ -83,7 +83,7 @@ pub fn pen_lines(scene: &Scene, style: &Style) -> Vec<Pen> {
     }
     if style.detail.dots != crate::style::Dots::None {
         for d in &scene.dots {
-            let r = d.weight.clamp(0.0, 1.0) * style.detail.dot_radius.max(0.7 * d.r);
+            let r = dot_radius(d, style);
             let circle = (0..=8)
                 .map(|k| {
                     let a = k as f32 * std::f32::consts::TAU / 8.0;

@@ -13,7 +13,7 @@ use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPat
 use super::hatch::{hatch, HatchParams, HATCH_FACE, MIN_WIDTH};
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
-use crate::scene::{Region, Scene, Stroke};
+use crate::scene::{Region, Scene, SceneDot, Stroke};
 use crate::style::{BaseMode, Cap, Color, Dots, Join, Lines, Style};
 
 fn rgb(c: Color) -> [u8; 3] {
@@ -338,6 +338,13 @@ fn strength_width(s: f32, lines: &Lines) -> f32 {
 /// style's dot radius, if larger): a little smaller than the mark, as a
 /// pen dot is.
 const FRECKLE_SIZE: f32 = 0.7;
+
+/// The radius a dot is drawn at, photo pixels: the style's dot radius or
+/// [`FRECKLE_SIZE`] of the mark's, whichever is larger, times the dot's
+/// weight (a morph shrinks a vanishing dot). The plotter draws it so too.
+pub(crate) fn dot_radius(dot: &SceneDot, style: &Style) -> f32 {
+    dot.weight.clamp(0.0, 1.0) * style.detail.dot_radius.max(FRECKLE_SIZE * dot.r)
+}
 
 /// A circle of radius `r` as four cubics.
 fn circle(c: Point, r: f32) -> SubPath {
@@ -695,11 +702,7 @@ fn stroke_layers(scene: &Scene, style: &Style) -> (Vec<Layer>, usize) {
         if style.detail.dots != Dots::None {
             for dot in scene.dots.iter().filter(|d| d.window == window) {
                 items.push(Item {
-                    paths: vec![circle(
-                        dot.at,
-                        dot.weight.clamp(0.0, 1.0)
-                            * style.detail.dot_radius.max(FRECKLE_SIZE * dot.r),
-                    )],
+                    paths: vec![circle(dot.at, dot_radius(dot, style))],
                     paint: Paint::Fill { even_odd: false },
                     color: rgb(style.detail.color),
                     opacity: style.detail.intensity,
