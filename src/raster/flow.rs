@@ -384,8 +384,8 @@ impl Fdog {
         flow: &TangentFlow,
         params: &FdogParams,
     ) -> GrayF {
-        let across = (3.0 * 1.6 * params.sigma_c).ceil().max(1.0) as usize + 2;
-        let along = (3.0 * params.sigma_m).ceil().max(0.0) as usize + 2;
+        let across = across_reach(params.sigma_c) + 2;
+        let along = along_steps(params.sigma_m) + 2;
         let near_hg = dilated(changed, across);
         let near_he = dilated(&near_hg, along);
         let hg = dog_across_at(
@@ -397,6 +397,17 @@ impl Fdog {
         );
         integrate_along(&hg, flow, params.sigma_m, Some((&near_he, &self.he)))
     }
+}
+
+/// How far the DoG across the flow samples on each side, pixels:
+/// `⌈3σs⌉`, σs = 1.6 σc.
+fn across_reach(sigma_c: f32) -> usize {
+    (3.0 * (1.6 * sigma_c)).ceil().max(1.0) as usize
+}
+
+/// How many steps a streamline takes each way: `⌈3σm⌉`.
+fn along_steps(sigma_m: f32) -> usize {
+    (3.0 * sigma_m).ceil().max(0.0) as usize
 }
 
 /// The pixels within `r` of `b`'s ink on both axes (a dilation by a
@@ -477,7 +488,7 @@ fn dog_across_at(
         return out;
     }
     let sigma_s = 1.6 * sigma_c;
-    let t = (3.0 * sigma_s).ceil().max(1.0) as usize;
+    let t = across_reach(sigma_c);
     let (gc, gs) = (gaussian_taps(sigma_c, t), gaussian_taps(sigma_s, t));
     let (sum_c, sum_s): (f32, f32) = (gc.iter().sum(), gs.iter().sum());
     // Inside the image every sample counts: one combined kernel.
@@ -549,7 +560,7 @@ pub fn integrate_along(
     if w == 0 || h == 0 {
         return out;
     }
-    let steps = (3.0 * sigma_m).ceil().max(0.0) as usize;
+    let steps = along_steps(sigma_m);
     let g = gaussian_taps(sigma_m, steps);
     let g = &g[steps + 1..]; // g[k - 1] for k = 1..=steps
                              // What a step reads, side by side: one load, one bounds test.
