@@ -241,6 +241,7 @@ fn subset(pair: &ScenePair, strokes: Side, regions: Side, dots: Side, solids: Si
         dots: keep(&s.dots, n.dots, dots),
         solids: keep(&s.solids, n.solids, solids),
         tone: tone.clone(),
+        face_width: s.face_width,
     };
     let count = |side: Side, n: usize| {
         if side == Side::B || side == Side::None {
@@ -1054,6 +1055,7 @@ mod tests {
             dots: Vec::new(),
             solids: Vec::new(),
             tone: None,
+            face_width: 0.0,
         }
     }
 
@@ -1131,6 +1133,7 @@ mod tests {
                 unit: 60.0,
                 face_width: 100.0,
             });
+            s.face_width = 100.0;
             s
         };
         let keys = vec![small(line_at(10.5)), small(line_at(20.5))];

@@ -27,7 +27,7 @@ use crate::raster::thin::thin;
 use crate::raster::{Bitmap, GrayF};
 use crate::render::drawing::Drawing;
 use crate::render::hatch::Tone;
-use crate::render::styling::style_portrait;
+use crate::render::styling::{pen_for_face, pen_scale, style_portrait};
 use crate::scene::{add_line_layer, art_scene, build_scene, Scene};
 use crate::style::{BaseMode, Dots, Style};
 
@@ -262,6 +262,8 @@ pub struct Analysis {
     pub freckles: Vec<Dot>,
     /// The photo's tone, when asked for.
     pub tone: Option<Tone>,
+    /// The face box's width, photo pixels, that the pen is sized by.
+    pub face_width: f32,
 }
 
 /// The rectangles of the two eye windows, photo pixels.
@@ -330,6 +332,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
         lines,
         freckles,
         tone: opts.tone.then(|| tone(luma, layout.face.w as f32)),
+        face_width: layout.face.w as f32,
     }
 }
 
@@ -718,6 +721,9 @@ pub fn portrait_scene(
     lod: &LevelOfDetail,
     style: &Style,
 ) -> Scene {
+    // Fitted and filtered with the pen the face is drawn with.
+    let pen = pen_for_face(analysis.face_width, style);
+    let style = pen.as_ref().unwrap_or(style);
     let layer = analysis.lines.as_ref().filter(|_| style.lines.draw);
     // With a line layer, the detail lines lose the parts it draws already.
     let deduped;
@@ -755,23 +761,17 @@ pub fn portrait_scene(
             &fit_params(style),
         );
     }
+    scene.face_width = analysis.face_width;
     scene
 }
 
-/// The face width, pixels, at which a style's `[lines] min_length` applies
-/// as written.
-pub const LINE_FACE: f32 = 250.0;
-
 /// The shortest line-layer line drawn on a face `face_width` pixels wide:
-/// the style's `min_length`, in proportion on a face narrower than
-/// [`LINE_FACE`]. An eye's crease that is 6 px long on a 250-px face is
-/// 2.3 px long on a 96-px one, and a fixed length would drop it.
+/// the style's `min_length` in proportion to the face ([`pen_scale`]). An
+/// eye's crease that is 6 px long on a 250-px face is 2.3 px long on a
+/// 96-px one, and a fixed length would drop it; on a 1000-px face it is
+/// 24 px, and a fixed length would keep every speck of skin.
 pub fn line_min_length(min_length: f32, face_width: f32) -> f32 {
-    if face_width > 0.0 && face_width < LINE_FACE {
-        min_length * face_width / LINE_FACE
-    } else {
-        min_length
-    }
+    min_length * pen_scale(face_width)
 }
 
 /// Rendered line art's ink: pixels at least a quarter covered
@@ -833,12 +833,14 @@ mod tests {
     }
 
     #[test]
-    fn the_shortest_line_shrinks_with_a_small_face_only() {
+    fn the_shortest_line_follows_the_face() {
         assert!((line_min_length(6.0, 96.0) - 2.304).abs() < 1e-5);
         assert_eq!(line_min_length(6.0, 125.0), 3.0);
-        for face in [250.0, 700.0, 0.0] {
-            assert_eq!(line_min_length(6.0, face), 6.0, "{face}");
-        }
+        assert_eq!(line_min_length(6.0, 250.0), 6.0);
+        assert_eq!(line_min_length(6.0, 1000.0), 24.0);
+        // No face (line art): as written.
+        assert_eq!(line_min_length(6.0, 0.0), 6.0);
+        assert_eq!(line_min_length(6.0, f32::NAN), 6.0);
     }
 
     #[test]

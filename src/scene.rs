@@ -5,7 +5,7 @@
 use crate::face::{Similarity, WindowName};
 use crate::lines::bezier::{Cubic, Point};
 use crate::lines::coherent::{band_strength, split_ink, LineLayer};
-use crate::lines::fit::{fit, Fit, FitParams};
+use crate::lines::fit::{densified, fit, Fit, FitParams};
 use crate::lines::outline::trace_outlines;
 use crate::lines::track::{chain_length, track};
 use crate::lines::FlRec;
@@ -108,6 +108,10 @@ pub struct Scene {
     pub solids: Vec<Region>,
     /// The photo's tone, for a style that hatches it.
     pub tone: Option<Tone>,
+    /// The width of the face box, photo pixels, that the pen is sized by
+    /// (see [`crate::render::styling::pen_scale`]); 0 where there is no
+    /// face (line art), which draws with the style's sizes as written.
+    pub face_width: f32,
 }
 
 impl Scene {
@@ -121,6 +125,7 @@ impl Scene {
             dots: vec![],
             solids: vec![],
             tone: None,
+            face_width: 0.0,
         }
     }
 
@@ -174,6 +179,7 @@ impl Scene {
                 .collect(),
             solids: self.solids.iter().map(region).collect(),
             tone: self.tone.as_ref().map(|t| t.transformed(m, width, height)),
+            face_width: self.face_width * m.scale,
         }
     }
 }
@@ -234,6 +240,7 @@ pub fn build_scene(
         dots,
         solids: Vec::new(),
         tone: None,
+        face_width: 0.0,
     }
 }
 
@@ -261,11 +268,14 @@ pub fn add_line_layer(scene: &mut Scene, layer: &LineLayer, min_length: f32, par
     scene.solids = layer
         .solids
         .iter()
-        .map(|c| Region {
-            hole: c.hole,
-            closed: true,
-            fit: fit(&c.points, true, params),
-            samples: c.points.clone(),
+        .map(|c| {
+            let samples = densified(&c.points, true);
+            Region {
+                hole: c.hole,
+                closed: true,
+                fit: fit(&samples, true, params),
+                samples,
+            }
         })
         .collect();
 }
@@ -282,18 +292,19 @@ fn fitted_regions(
     let on_border = |p: &Point| p[0] <= 0.0 || p[1] <= 0.0 || p[0] >= w || p[1] >= h;
     let mut regions = Vec::new();
     for contour in trace_outlines(two_tone, min_area) {
+        let points = densified(&contour.points, true);
         let pieces = if open_at_border {
-            border_cuts(&contour.points, on_border)
+            border_cuts(&points, on_border)
         } else {
             None
         };
         match pieces {
             None => {
-                let f = fit(&contour.points, true, params);
+                let f = fit(&points, true, params);
                 regions.push(Region {
                     hole: contour.hole,
                     closed: true,
-                    samples: contour.points,
+                    samples: points,
                     fit: f,
                 });
             }
@@ -402,6 +413,7 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
         dots,
         solids: fitted_regions(&solid, min_area, params, open_at_border),
         tone: None,
+        face_width: 0.0,
     }
 }
 
@@ -447,6 +459,29 @@ mod tests {
         FitParams {
             tolerance: 0.8,
             corner_angle: 60.0,
+        }
+    }
+
+    #[test]
+    fn a_thin_bar_is_fitted_without_bulging() {
+        // A bar 53 px long and 1 to 4 px thick is traced as its four
+        // corners; fitted through them alone, two cubics passed every
+        // corner and bulged 13 px off the bar.
+        for rows in 1..5 {
+            let bar = Bitmap::from_fn(100, 30, |x, y| y < rows && (20..73).contains(&x));
+            let regions = fitted_regions(&bar, 0, &FitParams::default(), false);
+            assert_eq!(regions.len(), 1);
+            let tol = FitParams::default().tolerance + 0.01;
+            for c in &regions[0].fit.segments {
+                for k in 0..=32 {
+                    let [x, y] = c.eval(k as f32 / 32.0);
+                    assert!(
+                        (20.0 - tol..=73.0 + tol).contains(&x)
+                            && (-tol..=rows as f32 + tol).contains(&y),
+                        "{rows} rows: ({x}, {y}) off the bar"
+                    );
+                }
+            }
         }
     }
 

@@ -337,10 +337,12 @@ pub fn morph_scenes(
     from.end.append(to.end);
     let start = Scene {
         tone: a.tone.clone(),
+        face_width: a.face_width,
         ..from.start.into_scene(a.width, a.height)
     };
     let end = Scene {
         tone: b.tone.clone(),
+        face_width: b.face_width,
         ..from.end.into_scene(a.width, a.height)
     };
     Ok(ScenePair { start, end, from_a })
@@ -576,6 +578,7 @@ pub fn lerp_scene(pair: &ScenePair, t: f32) -> Scene {
             .collect(),
         solids: a.solids.clone(),
         tone: a.tone.clone(),
+        face_width: a.face_width + t * (b.face_width - a.face_width),
     }
 }
 

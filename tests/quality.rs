@@ -119,6 +119,23 @@ impl Landmarks {
         serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
     }
 
+    /// The landmarks of the photo enlarged `k` times.
+    fn scaled(&self, k: f64) -> Landmarks {
+        let pts = |v: &[[f64; 2]]| v.iter().map(|p| [p[0] * k, p[1] * k]).collect();
+        Landmarks {
+            width: (self.width as f64 * k).round() as u32,
+            height: (self.height as f64 * k).round() as u32,
+            face_width: self.face_width * k,
+            bbox: self.bbox.map(|v| v * k),
+            eyes: pts(&self.eyes),
+            brows: pts(&self.brows),
+            lips: pts(&self.lips),
+            nose: pts(&self.nose),
+            jaw: pts(&self.jaw),
+            oval: pts(&self.oval),
+        }
+    }
+
     fn group(&self, name: &str) -> &[[f64; 2]] {
         match name {
             "eyes" => &self.eyes,
@@ -453,4 +470,44 @@ fn face_box_is_not_overinked() {
         }
     }
     assert!(fails.is_empty(), "too much ink:\n{}", fails.join("\n"));
+}
+
+/// A photo twice as large draws the same portrait twice as large: the pen
+/// grows with the face, so the face box holds as much ink and the features
+/// are drawn as well (a fixed pen drew a large photo in hairlines, with a
+/// little over half the ink, and kept its skin's specks as lines).
+#[test]
+fn a_larger_photo_draws_the_same_portrait_larger() {
+    let dir = common::scratch("quality-2x");
+    for photo in ["woman_sad.png", "woman_smile.png"] {
+        let small = &results()[photo];
+        let rgb = image::open(common::sample(photo)).unwrap().to_rgb8();
+        let (w, h) = rgb.dimensions();
+        let big =
+            image::imageops::resize(&rgb, 2 * w, 2 * h, image::imageops::FilterType::CatmullRom);
+        let input = dir.join(photo);
+        big.save(&input).unwrap();
+        let out = dir.join(format!("{photo}.2x.png"));
+        common::ok(&[
+            "portrait".as_ref(),
+            input.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ]);
+        let m = measure(&out, &Landmarks::load(photo).scaled(2.0));
+        let ratio = m.ink / small.ink;
+        assert!(
+            (0.8..=1.25).contains(&ratio),
+            "{photo}: face-box ink {:.3} at twice the size, {:.3} at its own",
+            m.ink,
+            small.ink
+        );
+        assert!(
+            m.features() >= small.features() - FEATURES_MARGIN,
+            "{photo}: features {:.3} at twice the size, {:.3} at its own",
+            m.features(),
+            small.features()
+        );
+        assert!(m.specks <= MAX_SPECKS, "{photo}: {} specks", m.specks);
+    }
 }

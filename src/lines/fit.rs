@@ -272,6 +272,38 @@ pub struct Fit {
     pub structure: FitStructure,
 }
 
+/// The widest gap, pixels, that [`densified`] leaves between samples.
+pub const MAX_GAP: f32 = 1.0;
+
+/// `polygon` (closed when `closed`) with points added along every edge
+/// longer than [`MAX_GAP`], evenly spaced: the samples [`fit`] needs. Its
+/// error is measured at the samples only, so an outline traced as a few
+/// long straight edges (a thin bar is four corners) could be fitted by a
+/// curve that passes its corners and bulges between them. Cost: O(the
+/// polygon's length in pixels).
+pub fn densified(polygon: &[Point], closed: bool) -> Vec<Point> {
+    let n = polygon.len();
+    let edges = if closed { n } else { n.saturating_sub(1) };
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = polygon[i];
+        out.push(a);
+        if i < edges {
+            let b = polygon[(i + 1) % n];
+            let d = distance(a, b);
+            // A non-finite edge is left as it is: nothing to fill it with.
+            if d > MAX_GAP && d.is_finite() {
+                let k = (d / MAX_GAP).ceil().min(1e6) as usize;
+                for j in 1..k {
+                    let t = j as f32 / k as f32;
+                    out.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Fits `points` (pixels, in chain order) with few cubic segments, keeping
 /// every point within `params.tolerance` of the curve, splitting at corners
 /// and joining G1 elsewhere. See the module documentation for the method
@@ -1215,6 +1247,33 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
     use std::f32::consts::PI;
+
+    #[test]
+    fn densified_samples_keep_the_vertices_and_fill_long_edges() {
+        let square = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
+        let closed = densified(&square, true);
+        assert_eq!(closed.len(), 40);
+        let open = densified(&square, false);
+        assert_eq!(open.len(), 31);
+        for (pts, closed) in [(&closed, true), (&open, false)] {
+            let n = pts.len();
+            let edges = if closed { n } else { n - 1 };
+            for i in 0..edges {
+                assert!(distance(pts[i], pts[(i + 1) % n]) <= MAX_GAP + 1e-4);
+            }
+            // The vertices, in order, every tenth sample.
+            for (k, v) in square.iter().enumerate() {
+                assert_eq!(pts[10 * k], *v);
+            }
+        }
+        // Short edges, one point and none: as given.
+        let dense = [[0.0, 0.0], [0.5, 0.5], [1.0, 0.0]];
+        assert_eq!(densified(&dense, false), dense.to_vec());
+        assert_eq!(densified(&[[1.0, 2.0]], true), vec![[1.0, 2.0]]);
+        assert!(densified(&[], true).is_empty());
+        // A non-finite vertex leaves its edges as they are.
+        assert_eq!(densified(&[[0.0, 0.0], [f32::NAN, 0.0]], true).len(), 2);
+    }
 
     /// Deterministic jitter source (SplitMix64), so tests need no RNG crate.
     struct Rng(u64);

@@ -18,6 +18,7 @@
 
 use rayon::prelude::*;
 
+use super::styling::pen_scale;
 use crate::face::Similarity;
 use crate::lines::bezier::Point;
 use crate::raster::GrayF;
@@ -34,11 +35,6 @@ pub struct Tone {
     pub face_width: f32,
 }
 
-/// The face width, photo pixels, at and above which hatching is drawn at
-/// the style's spacing and width; a smaller face gets it finer in
-/// proportion, so a face of any size has as many hatch lines across it.
-pub const HATCH_FACE: f32 = 250.0;
-
 /// The thinnest a hatch line is drawn however small the face, pixels:
 /// Skia (Chromium) draws strokes of a pixel or less as hairlines, a third
 /// lighter than their geometry, where librsvg draws what the geometry
@@ -48,15 +44,11 @@ pub const MIN_WIDTH: f32 = 1.2;
 impl Tone {
     /// The factor on the hatching's spacing and width for this face, for a
     /// style whose lines are `width` wide: the face's size against
-    /// [`HATCH_FACE`], but never so small that a line would be thinner
+    /// [`PEN_FACE`](super::styling::PEN_FACE) ([`pen_scale`]), so a face of any size has as many hatch
+    /// lines across it, but never so small that a line would be thinner
     /// than [`MIN_WIDTH`] (so the tone a level draws stays the same).
     pub fn hatch_scale(&self, width: f32) -> f32 {
-        let face = if self.face_width > 0.0 && self.face_width < HATCH_FACE {
-            self.face_width / HATCH_FACE
-        } else {
-            1.0
-        };
-        face.max((MIN_WIDTH / width.max(1e-3)).min(1.0))
+        pen_scale(self.face_width).max((MIN_WIDTH / width.max(1e-3)).min(1.0))
     }
 }
 
@@ -448,7 +440,9 @@ mod tests {
             unit: 1.0,
             face_width,
         };
-        assert_eq!(tone(600.0).hatch_scale(1.5), 1.0);
+        // In proportion to the face, larger or smaller than 250 px.
+        assert_eq!(tone(250.0).hatch_scale(1.5), 1.0);
+        assert_eq!(tone(600.0).hatch_scale(1.5), 2.4);
         assert!((tone(200.0).hatch_scale(1.5) - 0.8).abs() < 1e-6);
         // 1.5 px lines go no thinner than MIN_WIDTH.
         assert!((tone(50.0).hatch_scale(1.5) * 1.5 - MIN_WIDTH).abs() < 1e-6);

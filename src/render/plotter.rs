@@ -17,7 +17,7 @@ use crate::scene::Scene;
 use crate::style::Style;
 
 use super::hatch::hatch;
-use super::styling::{dot_radius, hatch_params};
+use super::styling::{dot_radius, hatch_params, portrait_style};
 
 /// One pen stroke: a polyline, pixels (or millimetres once placed).
 pub type Polyline = Vec<Point>;
@@ -38,9 +38,11 @@ const FLATTEN: f32 = 0.1;
 /// The lines a pen draws for a scene in a style: the centre lines of the
 /// line layer, the detail strokes and the hatching, the outlines of the
 /// solid areas and of the two-tone regions the style draws, and a small
-/// circle per dot; grouped by ink colour, in scene order. Cost: linear in
-/// the scene, plus the hatching.
+/// circle per dot (as large as the portrait draws it, with the pen of its
+/// face); grouped by ink colour, in scene order. Cost: linear in the
+/// scene, plus the hatching.
 pub fn pen_lines(scene: &Scene, style: &Style) -> Vec<Pen> {
+    let style = &*portrait_style(scene, style);
     let mut pens: Vec<Pen> = Vec::new();
     let mut add = |color: [u8; 3], line: Polyline| {
         if line.len() < 2 {

@@ -10,7 +10,7 @@ use lyon::math::{point, Angle};
 use lyon::path::Path as LyonPath;
 
 use super::drawing::{Drawing, Item, Layer, LineCap, LineJoin, Paint, Seg, SubPath};
-use super::hatch::{hatch, HatchParams, HATCH_FACE, MIN_WIDTH};
+use super::hatch::{hatch, HatchParams, MIN_WIDTH};
 use crate::face::WindowName;
 use crate::lines::bezier::{Cubic, Point};
 use crate::scene::{Region, Scene, SceneDot, Stroke};
@@ -539,12 +539,30 @@ fn line_item(stroke: &Stroke, strength: &[f32], style: &Style) -> Option<Item> {
     })
 }
 
+/// The face width, photo pixels, on which a style's sizes in pixels (line
+/// and stroke widths, dot radii, hatch spacing, fit tolerance, shortest
+/// line) apply as written; the built-in styles were drawn for faces of
+/// about this size. A portrait sizes its pen by its face against it, so
+/// the same face looks the same drawn from a small photo or a large one.
+pub const PEN_FACE: f32 = 250.0;
+
+/// The factor on a style's pixel sizes for a face `face_width` photo
+/// pixels wide: `face_width / PEN_FACE`; 1 where there is no face (0, or
+/// not a number), as for line art.
+pub fn pen_scale(face_width: f32) -> f32 {
+    if face_width > 0.0 && face_width.is_finite() {
+        face_width / PEN_FACE
+    } else {
+        1.0
+    }
+}
+
 /// `style` as a portrait of `scene` (or an animation whose first key it
-/// is) draws it: a hatched style's pen made finer for a small face (see
-/// [`pen_for_face`]), otherwise the style as written. Apply it once, to
-/// the style of a whole animation, so every frame draws with one pen.
+/// is) draws it: the pen sized for its face (see [`pen_for_face`]).
+/// Apply it once, to the style of a whole animation, so every frame draws
+/// with one pen.
 pub fn portrait_style<'a>(scene: &Scene, style: &'a Style) -> Cow<'a, Style> {
-    match pen_for_face(scene, style) {
+    match pen_for_face(scene.face_width, style) {
         Some(s) => Cow::Owned(s),
         None => Cow::Borrowed(style),
     }
@@ -555,23 +573,45 @@ pub fn style_portrait(scene: &Scene, style: &Style) -> Drawing {
     style_scene(scene, &portrait_style(scene, style))
 }
 
-/// A hatched style's pen for a small face: the line layer's and the detail
-/// strokes' widths scaled by the face's size against [`HATCH_FACE`], as
-/// the hatching is, but never below [`MIN_WIDTH`] (or the style's own
-/// width, if thinner). An outline drawn with the pen of a large face would
-/// cover a small one in ink that tells nothing of its tone. `None` when the
-/// style keeps its widths (it does not hatch, or the face is large).
-fn pen_for_face(scene: &Scene, style: &Style) -> Option<Style> {
-    let tone = scene.tone.as_ref().filter(|_| style.hatch.draw)?;
-    let f = tone.face_width / HATCH_FACE;
-    if !(f > 0.0 && f < 1.0) {
+/// A style's pen for a face `face_width` photo pixels wide ([`pen_scale`]
+/// of it, `f`):
+/// - on a larger face, every pixel size of the pen times `f`: line and
+///   stroke widths, dot radius and jitter, the base's outline, hatch and
+///   smallest region (times `f²`), and the fit's tolerance (a curve as close to its pixels relative to
+///   the face, in as few segments); the shortest line is scaled where the
+///   scene is built ([`crate::portrait::line_min_length`]), the tone's
+///   hatching where it is laid ([`super::hatch::Tone::hatch_scale`]). A
+///   portrait of a 4000-px photo is then the portrait of a 1000-px one,
+///   enlarged, not the same drawing in hairlines.
+/// - on a smaller face, for a style that hatches, the line and stroke
+///   widths times `f` but never below [`MIN_WIDTH`] (or the style's own
+///   width, if thinner): an outline drawn with the pen of a large face
+///   would cover a small one in ink that tells nothing of its tone. Other
+///   styles keep their widths there, which stay legible on a small face.
+///
+/// `None` when the style is drawn as written.
+pub fn pen_for_face(face_width: f32, style: &Style) -> Option<Style> {
+    let f = pen_scale(face_width);
+    let mut s = style.clone();
+    if f > 1.0 {
+        s.lines.width_min *= f;
+        s.lines.width_max *= f;
+        s.detail.width *= f;
+        s.detail.dot_radius *= f;
+        s.detail.jitter *= f;
+        s.base.outline_width *= f;
+        s.base.hatch_width *= f;
+        s.base.hatch_spacing *= f;
+        s.base.min_area = (s.base.min_area as f32 * f * f).round() as u32;
+        s.fit.tolerance *= f;
+    } else if f < 1.0 && style.hatch.draw {
+        let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
+        s.lines.width_min = scale(s.lines.width_min);
+        s.lines.width_max = scale(s.lines.width_max);
+        s.detail.width = scale(s.detail.width);
+    } else {
         return None;
     }
-    let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
-    let mut s = style.clone();
-    s.lines.width_min = scale(s.lines.width_min);
-    s.lines.width_max = scale(s.lines.width_max);
-    s.detail.width = scale(s.detail.width);
     Some(s)
 }
 
@@ -1216,34 +1256,46 @@ mod tests {
     }
 
     #[test]
-    fn a_hatched_style_draws_a_small_face_with_a_finer_pen() {
-        let style = crate::style::builtin("pen-and-ink").unwrap();
-        let with_face = |face_width: f32| {
-            let mut s = Scene::empty(100, 100);
-            s.tone = Some(crate::render::hatch::Tone {
-                map: crate::raster::GrayF::new(1, 1),
-                unit: 100.0,
-                face_width,
-            });
-            s
-        };
-        // A face half the reference width: widths halved, none below
-        // MIN_WIDTH unless the style's own is thinner.
-        let small = pen_for_face(&with_face(HATCH_FACE / 2.0), &style).unwrap();
+    fn the_pen_is_sized_by_the_face() {
+        let hatched = crate::style::builtin("pen-and-ink").unwrap();
+        // A face half the reference width, hatched: widths halved, none
+        // below MIN_WIDTH unless the style's own is thinner.
+        let small = pen_for_face(PEN_FACE / 2.0, &hatched).unwrap();
         assert_eq!(
             small.lines.width_max,
-            (style.lines.width_max / 2.0).max(MIN_WIDTH)
+            (hatched.lines.width_max / 2.0).max(MIN_WIDTH)
         );
-        assert_eq!(small.lines.width_min, style.lines.width_min.min(MIN_WIDTH));
+        assert_eq!(
+            small.lines.width_min,
+            hatched.lines.width_min.min(MIN_WIDTH)
+        );
         assert_eq!(
             small.detail.width,
-            (style.detail.width / 2.0).max(MIN_WIDTH)
+            (hatched.detail.width / 2.0).max(MIN_WIDTH)
         );
-        assert!(small.lines.width_max < style.lines.width_max);
-        // A large face, no tone, or a style that does not hatch: as written.
-        assert!(pen_for_face(&with_face(2.0 * HATCH_FACE), &style).is_none());
-        assert!(pen_for_face(&Scene::empty(100, 100), &style).is_none());
-        let line_art = crate::style::builtin("line-drawing").unwrap();
-        assert!(pen_for_face(&with_face(HATCH_FACE / 2.0), &line_art).is_none());
+        assert!(small.lines.width_max < hatched.lines.width_max);
+        assert_eq!(small.fit.tolerance, hatched.fit.tolerance);
+        // A style that does not hatch keeps its widths on a small face.
+        let lines = crate::style::builtin("line-drawing").unwrap();
+        assert!(pen_for_face(PEN_FACE / 2.0, &lines).is_none());
+        // A face three times the reference: every size of the pen tripled,
+        // the smallest region nine times, whatever the style.
+        for style in [&hatched, &lines] {
+            let big = pen_for_face(3.0 * PEN_FACE, style).unwrap();
+            assert_eq!(big.lines.width_min, 3.0 * style.lines.width_min);
+            assert_eq!(big.lines.width_max, 3.0 * style.lines.width_max);
+            assert_eq!(big.detail.width, 3.0 * style.detail.width);
+            assert_eq!(big.detail.dot_radius, 3.0 * style.detail.dot_radius);
+            assert_eq!(big.base.outline_width, 3.0 * style.base.outline_width);
+            assert_eq!(big.base.hatch_spacing, 3.0 * style.base.hatch_spacing);
+            assert_eq!(big.fit.tolerance, 3.0 * style.fit.tolerance);
+            assert_eq!(big.base.min_area, 9 * style.base.min_area);
+            // The tone's hatching is scaled where it is laid, not twice.
+            assert_eq!(big.hatch, style.hatch);
+        }
+        // The reference face, or no face at all: as written.
+        for face in [PEN_FACE, 0.0, -5.0, f32::NAN, f32::INFINITY] {
+            assert!(pen_for_face(face, &hatched).is_none(), "{face}");
+        }
     }
 }
