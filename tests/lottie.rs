@@ -216,7 +216,7 @@ fn stickers_read_back_and_are_refused_beyond_telegrams_limits() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains(
-            "KB gzipped even with its points rounded to whole pixels, over Telegram's 64 KB"
+            "bytes gzipped even with its points rounded to whole pixels, over Telegram's 65536 (64 KB)"
         ) && err.contains("-s two-tone"),
         "{err}"
     );

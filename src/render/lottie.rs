@@ -91,9 +91,8 @@ pub enum TgsError {
     /// Larger than Telegram's 64 KB once gzipped, even with whole-pixel
     /// coordinates.
     #[error(
-        "the sticker is {} KB gzipped even with its points rounded to whole pixels, over \
-         Telegram's 64 KB; try -s two-tone (fewer paths) or fewer keyframes",
-        (*.bytes as f64 / 1024.0 * 10.0).round() / 10.0
+        "the sticker is {bytes} bytes gzipped even with its points rounded to whole pixels, \
+         over Telegram's 65536 (64 KB); try -s two-tone (fewer paths) or fewer keyframes"
     )]
     TooLarge {
         /// The gzipped size at whole pixels, bytes.
