@@ -1093,7 +1093,10 @@ mod tests {
         assert!(tgs(&two, timing(40, RepeatMode::Loop)).is_ok());
         assert_eq!(tgs(&[], timing(1, RepeatMode::Loop)), Err(TgsError::Empty));
         let big = TgsError::TooLarge { bytes: 80_000 }.to_string();
-        assert!(big.contains("78.1 KB") && big.contains("two-tone"), "{big}");
+        assert!(
+            big.contains("80000 bytes") && big.contains("65536") && big.contains("two-tone"),
+            "{big}"
+        );
     }
 
     /// Strokes too many for 64 KB at tenths of a pixel, few enough at

@@ -29,49 +29,121 @@ pub fn compress(data: &[u8], min_code_size: u8, table: &mut Vec<u16>, out: &mut 
     out.clear();
     out.push(min);
     let mut bits = BitWriter { acc: 0, n: 0, out };
-    let mut width = min as u32 + 1;
-    let mut next = clear + 2;
-    bits.put(clear, width);
+    let mut dict = Dict {
+        table,
+        alphabet,
+        min,
+        next: clear + 2,
+        width: min as u32 + 1,
+        runs: (0..clear).map(|s| vec![s]).collect(),
+    };
+    bits.put(clear, dict.width);
     let Some((&first, rest)) = data.split_first() else {
-        bits.put(end, width);
+        bits.put(end, dict.width);
         bits.flush();
         return;
     };
+    // `cur` is the code of the string matched so far; when that string is
+    // one symbol `run` repeated `k` times, `k > 0`. Runs (unchanged pixels,
+    // paper) are most of a frame, and LZW matches a run one table lookup
+    // per pixel, each waiting on the last: instead a run is matched as far
+    // as the table goes in one step, from the codes of `run` repeated (see
+    // `Dict::runs`). The codes written are the same.
     let mut cur = (first & mask) as u16;
-    for &b in rest {
-        let b = b & mask;
-        let slot = cur as usize * alphabet + b as usize;
-        let child = table[slot];
-        if child != 0 {
-            cur = child;
+    let (mut run, mut k) = (first & mask, 1usize);
+    let mut i = 0;
+    while i < rest.len() {
+        let b = rest[i] & mask;
+        if k > 0 && b == run {
+            let r = run as usize;
+            let mut left = rest[i..].iter().take_while(|&&v| v & mask == run).count();
+            loop {
+                let have = dict.runs[r].len();
+                if k + left <= have {
+                    cur = dict.runs[r][k + left - 1];
+                    k += left;
+                    i += left;
+                    break;
+                }
+                // Matched as far as the table goes: one more `run` is not in
+                // it, so the longest is written and one longer added.
+                let longest = dict.runs[r][have - 1];
+                i += have - k;
+                left -= have - k;
+                if let Some(code) = dict.write_and_grow(&mut bits, longest, run) {
+                    dict.runs[r].push(code);
+                }
+                // That `run` starts the next string.
+                (cur, k) = (run as u16, 1);
+                i += 1;
+                left -= 1;
+                if left == 0 {
+                    break;
+                }
+            }
             continue;
         }
-        bits.put(cur, width);
-        if (next as usize) < MAX_CODES {
-            table[slot] = next;
-            next += 1;
-            // The decoder adds its entry one code later than we do, so it
-            // widens when the code after next would not fit.
-            if next as u32 > (1 << width) && width < 12 {
-                width += 1;
-            }
-        } else {
-            // The dictionary is full: start over.
-            bits.put(clear, width);
-            table.fill(0);
-            width = min as u32 + 1;
-            next = clear + 2;
+        i += 1;
+        let child = dict.table[cur as usize * alphabet + b as usize];
+        if child != 0 {
+            (cur, k) = (child, 0);
+            continue;
         }
+        dict.write_and_grow(&mut bits, cur, b);
         cur = b as u16;
+        (run, k) = (b, 1);
     }
-    bits.put(cur, width);
+    bits.put(cur, dict.width);
     // Reading the last code, the decoder adds the entry we never did, and
     // may widen before the end code.
-    if next as u32 >= (1 << width) && width < 12 {
-        width += 1;
+    if dict.next as u32 >= (1 << dict.width) && dict.width < 12 {
+        dict.width += 1;
     }
-    bits.put(end, width);
+    bits.put(end, dict.width);
     bits.flush();
+}
+
+/// The dictionary as the encoder grows it: child codes by direct index.
+struct Dict<'t> {
+    table: &'t mut [u16],
+    alphabet: usize,
+    min: u8,
+    /// The code the next entry gets.
+    next: u16,
+    /// The bits a code takes now.
+    width: u32,
+    /// For each symbol, the codes of it repeated 1, 2, … times, as far as
+    /// the dictionary holds them (a run's entries only ever grow by one
+    /// more of the symbol, so they are always the first n).
+    runs: Vec<Vec<u16>>,
+}
+
+impl Dict<'_> {
+    /// Writes `cur`, the longest match, and adds it followed by `sym` as
+    /// the next code, returned; when the dictionary is full, starts it over
+    /// instead (`None`).
+    fn write_and_grow(&mut self, bits: &mut BitWriter, cur: u16, sym: u8) -> Option<u16> {
+        bits.put(cur, self.width);
+        if (self.next as usize) < MAX_CODES {
+            let code = self.next;
+            self.table[cur as usize * self.alphabet + sym as usize] = code;
+            self.next += 1;
+            // The decoder adds its entry one code later than we do, so it
+            // widens when the code after next would not fit.
+            if self.next as u32 > (1 << self.width) && self.width < 12 {
+                self.width += 1;
+            }
+            Some(code)
+        } else {
+            let clear = self.alphabet as u16;
+            bits.put(clear, self.width);
+            self.table.fill(0);
+            self.width = self.min as u32 + 1;
+            self.next = clear + 2;
+            self.runs.iter_mut().for_each(|r| r.truncate(1));
+            None
+        }
+    }
 }
 
 struct BitWriter<'a> {
@@ -133,6 +205,109 @@ mod tests {
         let mut d = opts.read_info(&gif[..]).unwrap();
         let f = d.read_next_frame().unwrap().unwrap();
         f.buffer[..data.len()].to_vec()
+    }
+
+    /// Textbook GIF LZW with a hash map for the dictionary, one lookup per
+    /// value: the reference for the codes.
+    fn reference(data: &[u8], min: u8) -> Vec<u8> {
+        use std::collections::HashMap;
+        let first_code = 1u16 << min;
+        let mut out = vec![min];
+        let mut bits = BitWriter {
+            acc: 0,
+            n: 0,
+            out: &mut out,
+        };
+        let fresh = || {
+            (
+                HashMap::<(u16, u8), u16>::new(),
+                first_code + 2,
+                min as u32 + 1,
+            )
+        };
+        let (mut dict, mut next, mut width) = fresh();
+        bits.put(first_code, width);
+        let symbol = |v: u8| v & (first_code as u8 - 1);
+        let mut cur: Option<u16> = None;
+        for &v in data {
+            let v = symbol(v);
+            let Some(c) = cur else {
+                cur = Some(v as u16);
+                continue;
+            };
+            if let Some(&longer) = dict.get(&(c, v)) {
+                cur = Some(longer);
+                continue;
+            }
+            bits.put(c, width);
+            if (next as usize) < MAX_CODES {
+                dict.insert((c, v), next);
+                next += 1;
+                if next as u32 > (1 << width) && width < 12 {
+                    width += 1;
+                }
+            } else {
+                bits.put(first_code, width);
+                (dict, next, width) = fresh();
+            }
+            cur = Some(v as u16);
+        }
+        if let Some(c) = cur {
+            bits.put(c, width);
+            if next as u32 >= (1 << width) && width < 12 {
+                width += 1;
+            }
+        }
+        bits.put(first_code + 1, width);
+        bits.flush();
+        out
+    }
+
+    #[test]
+    fn runs_matched_in_one_step_write_the_same_codes() {
+        let mut seed = 11u32;
+        let mut rand = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        // Runs of every length, of a few values, with noise between; long
+        // enough to fill the dictionary many times; and values past the
+        // alphabet.
+        let mut mixed = Vec::new();
+        while mixed.len() < 600_000 {
+            let v = (rand() % 5) as u8;
+            let n = match rand() % 4 {
+                0 => 1,
+                1 => (rand() % 8) as usize,
+                2 => (rand() % 200) as usize,
+                _ => (rand() % 5000) as usize,
+            };
+            mixed.extend(std::iter::repeat_n(v, n));
+        }
+        let flat = vec![16u8; 3 << 20];
+        let wild: Vec<u8> = (0..50_000).map(|_| (rand() % 256) as u8).collect();
+        for (data, min) in [
+            (&mixed[..], 5),
+            (&mixed[..], 3),
+            (&flat[..], 5),
+            (&wild[..], 5),
+            (&wild[..], 2),
+        ] {
+            for n in [0, 1, 2, 3, 100, 4097, data.len()] {
+                let n = n.min(data.len());
+                let (mut t, mut a) = (Vec::new(), Vec::new());
+                compress(&data[..n], min, &mut t, &mut a);
+                let b = reference(&data[..n], min);
+                assert!(
+                    a == b,
+                    "{n} values at min {min}: {} and {} bytes",
+                    a.len(),
+                    b.len()
+                );
+            }
+        }
     }
 
     #[test]
