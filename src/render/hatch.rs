@@ -44,9 +44,10 @@ pub const MIN_WIDTH: f32 = 1.2;
 impl Tone {
     /// The factor on the hatching's spacing and width for this face, for a
     /// style whose lines are `width` wide: the face's size against
-    /// [`PEN_FACE`](super::styling::PEN_FACE) ([`pen_scale`]), so a face of any size has as many hatch
-    /// lines across it, but never so small that a line would be thinner
-    /// than [`MIN_WIDTH`] (so the tone a level draws stays the same).
+    /// [`PEN_FACE`](super::styling::PEN_FACE) ([`pen_scale`]), so a face
+    /// of any size has as many hatch lines across it, but never so small
+    /// that a line would be thinner than [`MIN_WIDTH`] (so the tone a level
+    /// draws stays the same).
     pub fn hatch_scale(&self, width: f32) -> f32 {
         pen_scale(self.face_width).max((MIN_WIDTH / width.max(1e-3)).min(1.0))
     }

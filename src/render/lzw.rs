@@ -44,11 +44,11 @@ pub fn compress(data: &[u8], min_code_size: u8, table: &mut Vec<u16>, out: &mut 
         return;
     };
     // `cur` is the code of the string matched so far; when that string is
-    // one symbol `run` repeated `k` times, `k > 0`. Runs (unchanged pixels,
-    // paper) are most of a frame, and LZW matches a run one table lookup
-    // per pixel, each waiting on the last: instead a run is matched as far
-    // as the table goes in one step, from the codes of `run` repeated (see
-    // `Dict::runs`). The codes written are the same.
+    // one symbol `run` repeated `k` times, `k > 0`. Frames hold long runs
+    // (unchanged pixels, paper, a pixel morph's flat ink), and LZW matches
+    // a run one table lookup per pixel, each waiting on the last: instead a
+    // run is matched as far as the table goes in one step, from the codes
+    // of `run` repeated (see `Dict::runs`). The codes written are the same.
     let mut cur = (first & mask) as u16;
     let (mut run, mut k) = (first & mask, 1usize);
     let mut i = 0;

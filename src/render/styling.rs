@@ -577,21 +577,25 @@ pub fn style_portrait(scene: &Scene, style: &Style) -> Drawing {
 /// of it, `f`):
 /// - on a larger face, every pixel size of the pen times `f`: line and
 ///   stroke widths, dot radius and jitter, the base's outline, hatch and
-///   smallest region (times `f²`), and the fit's tolerance (a curve as close to its pixels relative to
-///   the face, in as few segments); the shortest line is scaled where the
-///   scene is built ([`crate::portrait::line_min_length`]), the tone's
-///   hatching where it is laid ([`super::hatch::Tone::hatch_scale`]). A
-///   portrait of a 4000-px photo is then the portrait of a 1000-px one,
-///   enlarged, not the same drawing in hairlines.
+///   smallest region (times `f²`), and the fit's tolerance (a curve as
+///   close to its pixels relative to the face, in as few segments); the
+///   shortest line is scaled where the scene is built
+///   ([`crate::portrait::line_min_length`]), the tone's hatching where it
+///   is laid ([`super::hatch::Tone::hatch_scale`]). A portrait of a
+///   4000-px photo is then the portrait of a 1000-px one, enlarged, not
+///   the same drawing in hairlines.
 /// - on a smaller face, for a style that hatches, the line and stroke
 ///   widths times `f` but never below [`MIN_WIDTH`] (or the style's own
 ///   width, if thinner): an outline drawn with the pen of a large face
 ///   would cover a small one in ink that tells nothing of its tone. Other
 ///   styles keep their widths there, which stay legible on a small face.
 ///
-/// `None` when the style is drawn as written.
+/// `None` when the style is drawn as written. Cost: a copy of the style.
 pub fn pen_for_face(face_width: f32, style: &Style) -> Option<Style> {
     let f = pen_scale(face_width);
+    if !(f > 1.0 || (f < 1.0 && style.hatch.draw)) {
+        return None;
+    }
     let mut s = style.clone();
     if f > 1.0 {
         s.lines.width_min *= f;
@@ -604,13 +608,11 @@ pub fn pen_for_face(face_width: f32, style: &Style) -> Option<Style> {
         s.base.hatch_spacing *= f;
         s.base.min_area = (s.base.min_area as f32 * f * f).round() as u32;
         s.fit.tolerance *= f;
-    } else if f < 1.0 && style.hatch.draw {
+    } else {
         let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
         s.lines.width_min = scale(s.lines.width_min);
         s.lines.width_max = scale(s.lines.width_max);
         s.detail.width = scale(s.detail.width);
-    } else {
-        return None;
     }
     Some(s)
 }
