@@ -58,6 +58,8 @@
 //!   sample and fixed join tangents are Schneider's choices.
 //! * The error bound is checked at the samples only; between two samples
 //!   (≤ ~1.5 px apart) the curve cannot stray far, but it is not checked.
+//!   A polygon with longer edges (a traced outline) must be given as
+//!   [`densified`] samples, or the curve may bulge between its corners.
 //! * Samples within ~1.5 px of an open chain's ends are never corners, and
 //!   turns tighter than the ±3 px neighbourhood are seen as one corner.
 //! * With noise close to the tolerance (e.g. ±0.5 px jitter at 0.75 px),
@@ -293,6 +295,8 @@ pub fn densified(polygon: &[Point], closed: bool) -> Vec<Point> {
             let d = distance(a, b);
             // A non-finite edge is left as it is: nothing to fill it with.
             if d > MAX_GAP && d.is_finite() {
+                // Bounded for absurd input; a traced edge is at most the
+                // image's diagonal.
                 let k = (d / MAX_GAP).ceil().min(1e6) as usize;
                 for j in 1..k {
                     let t = j as f32 / k as f32;
