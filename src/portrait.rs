@@ -805,6 +805,7 @@ pub fn line_params(style: &Style) -> LineParams {
         },
         tau_low: l.tau_low.max(l.tau),
         passes: l.passes as usize,
+        nose_rho: l.nose_rho,
         ..LineParams::default()
     }
 }

@@ -22,9 +22,10 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 /// Ink is luma below this, as in `quality.py`.
 const INK_BELOW: u8 = 128;
 
-/// Today's values per sample (line-drawing, measured when this test was
-/// written), from which the bounds are derived: mean features, the five
-/// groups in `GROUPS` order, specks, ink fraction.
+/// Today's values per sample (line-drawing, as last measured: raised when
+/// the nose was given its own contrast floor), from which the bounds are
+/// derived: mean features, the five groups in `GROUPS` order, specks, ink
+/// fraction.
 struct Today {
     photo: &'static str,
     features: f64,
@@ -36,46 +37,46 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.481,
-        groups: [0.469, 0.250, 0.600, 0.615, 0.472],
+        features: 0.685,
+        groups: [0.719, 0.650, 0.625, 0.846, 0.583],
         specks: 1,
-        ink: 0.183,
+        ink: 0.205,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.668,
-        groups: [0.906, 0.650, 0.700, 0.385, 0.667],
+        features: 0.741,
+        groups: [0.969, 0.650, 0.725, 0.692, 0.667],
         // The freckles, drawn as dots, are most of these.
-        specks: 35,
-        ink: 0.089,
+        specks: 24,
+        ink: 0.096,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.692,
-        groups: [0.844, 0.750, 0.675, 0.385, 0.806],
-        specks: 9,
-        ink: 0.179,
+        features: 0.739,
+        groups: [0.906, 0.750, 0.725, 0.538, 0.778],
+        specks: 10,
+        ink: 0.191,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.617,
-        groups: [0.938, 0.700, 0.700, 0.385, 0.361],
-        specks: 6,
-        ink: 0.102,
+        features: 0.707,
+        groups: [0.906, 0.700, 0.750, 0.846, 0.333],
+        specks: 5,
+        ink: 0.107,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.645,
-        groups: [0.938, 0.600, 0.900, 0.231, 0.556],
-        specks: 6,
-        ink: 0.092,
+        features: 0.752,
+        groups: [0.938, 0.600, 0.925, 0.769, 0.528],
+        specks: 4,
+        ink: 0.099,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.559,
-        groups: [0.719, 0.850, 0.475, 0.308, 0.444],
+        features: 0.632,
+        groups: [0.750, 0.850, 0.500, 0.615, 0.444],
         specks: 7,
-        ink: 0.106,
+        ink: 0.123,
     },
 ];
 

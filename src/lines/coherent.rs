@@ -57,6 +57,11 @@ pub struct LineParams {
     pub background_contrast: f32,
     /// Whether soft contours are sought at half size on the face.
     pub coarse: bool,
+    /// ρ on the nose ([`nose_zone`]): its wings and nostrils are soft
+    /// shading edges, drawn only with a lower contrast floor (a ρ nearer to
+    /// one) than the rest of the face. Equal to `fdog.rho`, the nose is
+    /// filtered as the rest.
+    pub nose_rho: f32,
 }
 
 /// How much the face box is grown on each side (as a fraction of its size)
@@ -83,6 +88,7 @@ impl Default for LineParams {
             min_length: 4.0,
             background_contrast: 3.0,
             coarse: true,
+            nose_rho: 0.998,
         }
     }
 }
@@ -178,7 +184,23 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
     // Iterated FDoG: the lines kept are pasted onto the photo as black and
     // the filter runs again with the same flow, which joins broken lines;
     // away from the lines the photo is unchanged, and so is the response.
-    let first = Fdog::new(&work, &flow, &params.fdog);
+    // The nose's contours (its wings, the nostrils, the tip's shadow) are
+    // soft shading edges: they are drawn with a smaller contrast floor than
+    // the rest of the face, where the same floor would draw every crease
+    // and shading contour of the skin.
+    let rho_map = (params.nose_rho != params.fdog.rho)
+        .then(|| nose_zone(eyes))
+        .flatten()
+        .map(|zone| {
+            zone.rho_map(
+                params.fdog.rho,
+                params.nose_rho,
+                unit,
+                ww as usize,
+                wh as usize,
+            )
+        });
+    let first = Fdog::with_rho(&work, &flow, &params.fdog, rho_map.as_ref());
     let mut he = first.he.clone();
     let mut ink = lines_of(&he);
     for _ in 1..params.passes.max(1) {
@@ -315,6 +337,70 @@ fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usiz
     move |x: usize, y: usize| {
         let (dx, dy) = ((x as f32 + 0.5 - cx) / rx, (y as f32 + 0.5 - cy) / ry);
         x < w && y < h && dx * dx + dy * dy <= 1.0
+    }
+}
+
+/// Where the nose is, from the two eye windows (photo pixels): below the
+/// midpoint of the eyes' centres, from 0.3 to 0.75 of the distance `d`
+/// between them (to the nostrils; further down the upper lip's shading
+/// would be drawn as a moustache), and 0.32 `d` to each side (the wings
+/// span about 0.55 `d` on an adult face). Anchored on the eyes, which are found in the photo,
+/// rather than on the face box, so that a tilted or upturned face keeps
+/// the zone on its nose. `None` unless there are two eyes apart.
+pub fn nose_zone(eyes: &[Rect]) -> Option<NoseZone> {
+    let [a, b] = eyes else {
+        return None;
+    };
+    let centre = |r: &Rect| [r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0];
+    let (a, b) = (centre(a), centre(b));
+    let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    if d.is_nan() || d < 1.0 {
+        return None;
+    }
+    let (cx, cy) = ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0);
+    Some(NoseZone {
+        x0: cx - 0.32 * d,
+        x1: cx + 0.32 * d,
+        y0: cy + 0.3 * d,
+        y1: cy + 0.75 * d,
+        feather: 0.08 * d,
+    })
+}
+
+/// A rectangle of the photo with a soft edge, photo pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoseZone {
+    /// Left edge.
+    pub x0: f32,
+    /// Top edge.
+    pub y0: f32,
+    /// Right edge.
+    pub x1: f32,
+    /// Bottom edge.
+    pub y1: f32,
+    /// How far outside the rectangle its weight falls from 1 to 0.
+    pub feather: f32,
+}
+
+impl NoseZone {
+    /// The zone's weight at a photo point: 1 inside, falling linearly to 0
+    /// at `feather` outside (by the larger of the distances on the axes).
+    pub fn weight(&self, x: f32, y: f32) -> f32 {
+        let out = (self.x0 - x)
+            .max(x - self.x1)
+            .max(self.y0 - y)
+            .max(y - self.y1);
+        (1.0 - out.max(0.0) / self.feather.max(1e-3)).clamp(0.0, 1.0)
+    }
+
+    /// ρ per working pixel (`unit` photo pixels each, `w × h` of them):
+    /// `nose` in the zone, `base` outside, blended across the soft edge.
+    /// Cost: O(w·h).
+    fn rho_map(&self, base: f32, nose: f32, unit: f32, w: usize, h: usize) -> GrayF {
+        GrayF::from_fn(w, h, |x, y| {
+            let m = self.weight((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
+            base + m * (nose - base)
+        })
     }
 }
 
@@ -552,6 +638,89 @@ mod tests {
         let aside = Rect { x: 0, ..eye };
         let far = line_layer(&img, face, &[aside], &LineParams::default());
         assert!(!far.solids.iter().any(in_disc));
+    }
+
+    #[test]
+    fn the_nose_zone_lies_below_and_between_the_eyes() {
+        let eye = |cx: u32, cy: u32| Rect {
+            x: cx - 40,
+            y: cy - 30,
+            w: 80,
+            h: 60,
+        };
+        // Eyes 100 px apart, centred on (160, 110).
+        let z = nose_zone(&[eye(210, 110), eye(110, 110)]).unwrap();
+        assert_eq!((z.x0, z.x1, z.y0, z.y1), (128.0, 192.0, 140.0, 185.0));
+        assert_eq!(z.weight(160.0, 170.0), 1.0);
+        assert_eq!(z.weight(128.0, 140.0), 1.0);
+        // A feather of 8 px: half-way at 4 px out, nothing at 8.
+        assert!((z.weight(160.0, 189.0) - 0.5).abs() < 1e-6);
+        assert_eq!(z.weight(160.0, 193.0), 0.0);
+        assert_eq!(z.weight(160.0, 110.0), 0.0);
+        assert_eq!(z.weight(60.0, 170.0), 0.0);
+        // A tilted pair: the zone follows the midpoint.
+        let t = nose_zone(&[eye(210, 130), eye(110, 90)]).unwrap();
+        assert!(((t.x0 + t.x1) / 2.0 - 160.0).abs() < 1e-4);
+        assert!(t.y0 > 110.0 + 0.3 * 100.0);
+        // Without two distinct eyes there is no zone.
+        assert_eq!(nose_zone(&[eye(110, 110)]), None);
+        assert_eq!(nose_zone(&[]), None);
+        assert_eq!(nose_zone(&[eye(110, 110), eye(110, 110)]), None);
+    }
+
+    #[test]
+    fn a_soft_crease_is_drawn_on_the_nose_and_not_on_the_cheek() {
+        // Two equal faint creases, one on the nose, one on the cheek: 12
+        // grey levels deep and soft (σ 2 px) on light skin, as a nose wing's
+        // shading edge is. Drawn from 9 to 16 levels deep; at 17 both are.
+        let crease = |x: f32, y: f32, cx: f32| {
+            let along = (1.0 - ((y - 167.5).abs() - 22.0).max(0.0) / 3.0).clamp(0.0, 1.0);
+            along * (-(x - cx).powi(2) / (2.0 * 2.0 * 2.0)).exp()
+        };
+        let img = GrayImage::from_fn(320, 320, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let depth = 12.0 * (crease(x, y, 160.0) + crease(x, y, 90.0));
+            image::Luma([(200.0 - depth).round() as u8])
+        });
+        let face = Rect {
+            x: 60,
+            y: 40,
+            w: 200,
+            h: 200,
+        };
+        let eyes = [
+            Rect {
+                x: 170,
+                y: 80,
+                w: 80,
+                h: 60,
+            },
+            Rect {
+                x: 70,
+                y: 80,
+                w: 80,
+                h: 60,
+            },
+        ];
+        let drawn_at = |layer: &LineLayer, cx: f32| {
+            layer
+                .lines
+                .iter()
+                .flat_map(|l| &l.points)
+                .filter(|p| (p[0] - cx).abs() < 4.0 && (145.0..190.0).contains(&p[1]))
+                .count()
+        };
+        let nose = line_layer(&img, face, &eyes, &LineParams::default());
+        assert!(drawn_at(&nose, 160.0) >= 30, "{:?}", nose.lines);
+        assert_eq!(drawn_at(&nose, 90.0), 0);
+        // With the nose filtered as the rest of the face, neither is drawn.
+        let plain = LineParams {
+            nose_rho: LineParams::default().fdog.rho,
+            ..LineParams::default()
+        };
+        let flat = line_layer(&img, face, &eyes, &plain);
+        assert_eq!(drawn_at(&flat, 160.0), 0);
+        assert_eq!(drawn_at(&flat, 90.0), 0);
     }
 
     #[test]

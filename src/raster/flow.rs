@@ -358,15 +358,32 @@ pub struct Fdog {
     pub hg: GrayF,
     /// `H_e`, the response ([`flow_dog`]).
     pub he: GrayF,
+    /// ρ per pixel, when it varies ([`Fdog::with_rho`]).
+    rho: Option<GrayF>,
 }
 
 impl Fdog {
     /// The FDoG of `img` along `flow`, as [`flow_dog`]. Cost: as
     /// [`flow_dog`], and the two planes kept.
     pub fn new(img: &GrayF, flow: &TangentFlow, params: &FdogParams) -> Fdog {
-        let hg = dog_across(img, flow, params.sigma_c, params.rho);
+        Fdog::with_rho(img, flow, params, None)
+    }
+
+    /// [`Fdog::new`] with ρ given per pixel by `rho` where it is `Some`
+    /// (the same size as `img`; `params.rho` is then unused).
+    pub fn with_rho(
+        img: &GrayF,
+        flow: &TangentFlow,
+        params: &FdogParams,
+        rho: Option<&GrayF>,
+    ) -> Fdog {
+        let hg = dog_across_at(img, flow, params.sigma_c, Rho::of(params.rho, rho), None);
         let he = integrate_along(&hg, flow, params.sigma_m, None);
-        Fdog { hg, he }
+        Fdog {
+            hg,
+            he,
+            rho: rho.cloned(),
+        }
     }
 
     /// `H_e` of `img`, which is the image this FDoG was made of (with the
@@ -392,7 +409,7 @@ impl Fdog {
             img,
             flow,
             params.sigma_c,
-            params.rho,
+            Rho::of(params.rho, self.rho.as_ref()),
             Some((&near_hg, &self.hg)),
         );
         integrate_along(&hg, flow, params.sigma_m, Some((&near_he, &self.he)))
@@ -470,7 +487,23 @@ pub fn flow_dog_iterated(
 /// direction), on grey levels `0..=255`, each Gaussian normalised over the
 /// samples that fall inside the image.
 pub fn dog_across(img: &GrayF, flow: &TangentFlow, sigma_c: f32, rho: f32) -> GrayF {
-    dog_across_at(img, flow, sigma_c, rho, None)
+    dog_across_at(img, flow, sigma_c, Rho::Constant(rho), None)
+}
+
+/// The surround weight of a DoG: one for the image, or one per pixel.
+#[derive(Clone, Copy)]
+enum Rho<'a> {
+    /// The same ρ everywhere.
+    Constant(f32),
+    /// ρ at each pixel, a plane the size of the image, where most pixels
+    /// are `usual` (and take the faster path).
+    PerPixel { map: &'a GrayF, usual: f32 },
+}
+
+impl<'a> Rho<'a> {
+    fn of(usual: f32, map: Option<&'a GrayF>) -> Rho<'a> {
+        map.map_or(Rho::Constant(usual), |map| Rho::PerPixel { map, usual })
+    }
 }
 
 /// [`dog_across`], computed only where `only`'s mask is set and copied
@@ -479,7 +512,7 @@ fn dog_across_at(
     img: &GrayF,
     flow: &TangentFlow,
     sigma_c: f32,
-    rho: f32,
+    rho: Rho,
     only: Option<(&Bitmap, &GrayF)>,
 ) -> GrayF {
     let (w, h) = (img.width(), img.height());
@@ -491,12 +524,22 @@ fn dog_across_at(
     let t = across_reach(sigma_c);
     let (gc, gs) = (gaussian_taps(sigma_c, t), gaussian_taps(sigma_s, t));
     let (sum_c, sum_s): (f32, f32) = (gc.iter().sum(), gs.iter().sum());
-    // Inside the image every sample counts: one combined kernel.
-    let k: Vec<f32> = gc
-        .iter()
-        .zip(&gs)
-        .map(|(&c, &s)| 255.0 * (c / sum_c - rho * s / sum_s))
-        .collect();
+    // Inside the image every sample counts: one combined kernel when ρ is
+    // constant, the centre and surround kernels apart when it varies.
+    let combined = |rho: f32| -> Vec<f32> {
+        gc.iter()
+            .zip(&gs)
+            .map(|(&c, &s)| 255.0 * (c / sum_c - rho * s / sum_s))
+            .collect()
+    };
+    let (k, kc, ks) = match rho {
+        Rho::Constant(r) => (combined(r), Vec::new(), Vec::new()),
+        Rho::PerPixel { usual, .. } => (
+            combined(usual),
+            gc.iter().map(|&c| 255.0 * c / sum_c).collect(),
+            gs.iter().map(|&s| 255.0 * s / sum_s).collect(),
+        ),
+    };
     let plane = Plane::new(img);
     let tf = t as f32;
     let rows = out.as_mut_slice().par_chunks_exact_mut(w).enumerate();
@@ -512,33 +555,64 @@ fn dog_across_at(
             let (nx, ny) = (fty[x], -ftx[x]);
             let (px, py) = (x as f32, y as f32);
             let (x0, y0) = (px - tf * nx, py - tf * ny);
-            if plane.inside(x0, y0) && plane.inside(px + tf * nx, py + tf * ny) {
-                let mut acc = 0.0;
-                for (j, &kj) in k.iter().enumerate() {
-                    let s = j as f32;
-                    acc += kj * plane.sample(x0 + s * nx, y0 + s * ny);
-                }
-                *o = acc;
-            } else {
-                let (mut ac, mut wc, mut as_, mut ws) = (0.0, 0.0, 0.0, 0.0);
-                for j in 0..gc.len() {
-                    let s = j as f32 - tf;
-                    let (sx, sy) = (px + s * nx, py + s * ny);
-                    if !plane.inside(sx, sy) {
-                        continue;
+            let inside = plane.inside(x0, y0) && plane.inside(px + tf * nx, py + tf * ny);
+            let r = match rho {
+                Rho::Constant(r) => r,
+                Rho::PerPixel { map, .. } => map.get(x, y),
+            };
+            *o = match rho {
+                _ if !inside => dog_clipped(&plane, &gc, &gs, tf, px, py, nx, ny, r),
+                Rho::PerPixel { usual, .. } if r != usual => {
+                    let (mut ac, mut as_) = (0.0, 0.0);
+                    for (j, (&cj, &sj)) in kc.iter().zip(&ks).enumerate() {
+                        let s = j as f32;
+                        let v = plane.sample(x0 + s * nx, y0 + s * ny);
+                        ac += cj * v;
+                        as_ += sj * v;
                     }
-                    let v = plane.sample(sx, sy);
-                    ac += gc[j] * v;
-                    wc += gc[j];
-                    as_ += gs[j] * v;
-                    ws += gs[j];
+                    ac - r * as_
                 }
-                // The centre sample is always inside, so both sums are > 0.
-                *o = 255.0 * (ac / wc - rho * as_ / ws);
-            }
+                _ => k.iter().enumerate().fold(0.0, |acc, (j, &kj)| {
+                    let s = j as f32;
+                    acc + kj * plane.sample(x0 + s * nx, y0 + s * ny)
+                }),
+            };
         }
     });
     out
+}
+
+/// The DoG at `(px, py)` across the unit normal `(nx, ny)` where some of
+/// its samples fall outside the image: each Gaussian normalised over the
+/// samples inside.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn dog_clipped(
+    plane: &Plane,
+    gc: &[f32],
+    gs: &[f32],
+    tf: f32,
+    px: f32,
+    py: f32,
+    nx: f32,
+    ny: f32,
+    rho: f32,
+) -> f32 {
+    let (mut ac, mut wc, mut as_, mut ws) = (0.0, 0.0, 0.0, 0.0);
+    for j in 0..gc.len() {
+        let s = j as f32 - tf;
+        let (sx, sy) = (px + s * nx, py + s * ny);
+        if !plane.inside(sx, sy) {
+            continue;
+        }
+        let v = plane.sample(sx, sy);
+        ac += gc[j] * v;
+        wc += gc[j];
+        as_ += gs[j] * v;
+        ws += gs[j];
+    }
+    // The centre sample is always inside, so both sums are > 0.
+    255.0 * (ac / wc - rho * as_ / ws)
 }
 
 /// `H_e`: the Gaussian-weighted mean of `H_g` along the flow's streamline
@@ -711,20 +785,22 @@ mod tests {
         (he, ink)
     }
 
+    /// `base` with up to 0.05 of xorshift noise added (from `seed`).
+    fn noisy(base: &GrayF, mut seed: u32) -> GrayF {
+        GrayF::from_fn(base.width(), base.height(), |x, y| {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            base.get(x, y) + 0.05 * (seed % 1000) as f32 / 1000.0
+        })
+    }
+
     /// An FDoG of a picture with lines pasted on it, computed only near
     /// them, is the FDoG of the pasted picture bit for bit, at the default
     /// scales and at wider ones; and far from the paste nothing changed.
     #[test]
     fn a_pasted_fdog_is_the_fdog_of_the_pasted_picture() {
-        let mut seed = 11u32;
-        let mut noise = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            (seed % 1000) as f32 / 1000.0
-        };
-        let base = disc(90, 70, 30.0, 35.0, 14.0);
-        let img = GrayF::from_fn(90, 70, |x, y| base.get(x, y) + 0.05 * noise());
+        let img = noisy(&disc(90, 70, 30.0, 35.0, 14.0), 11);
         // A short stroke pasted in the left part, nothing on the right.
         let ink = Bitmap::from_fn(90, 70, |x, y| (10..30).contains(&x) && (y == 12 || y == 13));
         let pasted = GrayF::from_fn(
@@ -749,6 +825,47 @@ mod tests {
             assert_ne!(got.get(20, 14), first.he.get(20, 14));
             assert_eq!(got.get(80, 60), first.he.get(80, 60));
         }
+    }
+
+    /// ρ given per pixel is the constant-ρ FDoG where the map holds that
+    /// constant, on either side of a step between two values (away from
+    /// the step by the filters' reach), and its pasted update is exact.
+    #[test]
+    fn a_per_pixel_rho_is_the_constant_rho_where_it_is_constant() {
+        let img = noisy(&disc(120, 60, 60.0, 30.0, 20.0), 5);
+        let flow = tangent_flow(&img, &FlowParams::default());
+        let (lo, hi) = (0.99, 0.998);
+        let at = |rho: f32| FdogParams {
+            rho,
+            ..FdogParams::default()
+        };
+        let map = GrayF::from_fn(120, 60, |x, _| if x < 60 { lo } else { hi });
+        let mixed = Fdog::with_rho(&img, &flow, &at(lo), Some(&map));
+        let (want_lo, want_hi) = (
+            flow_dog(&img, &flow, &at(lo)),
+            flow_dog(&img, &flow, &at(hi)),
+        );
+        // Centre and surround summed apart: equal up to rounding.
+        let reach = across_reach(1.0) + along_steps(3.0) + 2;
+        for y in 0..60 {
+            for x in (0..60 - reach).chain(60 + reach..120) {
+                let want = if x < 60 { &want_lo } else { &want_hi };
+                let (g, w) = (mixed.he.get(x, y), want.get(x, y));
+                assert!((g - w).abs() < 1e-3, "({x}, {y}): {g} vs {w}");
+            }
+        }
+        // The two constants differ there, so the map is what was used.
+        assert!(want_hi.get(100, 30) < want_lo.get(100, 30));
+        // A paste onto the mixed FDoG is the mixed FDoG of the pasted image.
+        let ink = Bitmap::from_fn(120, 60, |x, y| (50..70).contains(&x) && y == 12);
+        let pasted = GrayF::from_fn(
+            120,
+            60,
+            |x, y| if ink.get(x, y) { 0.0 } else { img.get(x, y) },
+        );
+        let got = mixed.pasted(&pasted, &ink, &flow, &at(lo));
+        let want = Fdog::with_rho(&pasted, &flow, &at(lo), Some(&map)).he;
+        assert_eq!(got.as_slice(), want.as_slice());
     }
 
     #[test]

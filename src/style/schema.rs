@@ -281,6 +281,10 @@ pub struct Lines {
     pub sigma_m: f32,
     /// ρ, the weight of the surround Gaussian, 0.5..=1. Default 0.99.
     pub rho: f32,
+    /// ρ on the nose (below and between the eyes), 0.5..=1: nearer 1 draws
+    /// its soft wings and nostrils; equal to `rho`, the nose is filtered as
+    /// the rest of the face. Default 0.998.
+    pub nose_rho: f32,
     /// τ, the threshold that starts a line (smaller: fewer lines), 0.01..=1.
     /// Default 0.5.
     pub tau: f32,
@@ -468,6 +472,7 @@ impl Default for Style {
                 sigma_c: 1.0,
                 sigma_m: 3.0,
                 rho: 0.99,
+                nose_rho: 0.998,
                 tau: 0.5,
                 tau_low: 0.85,
                 passes: 2,
@@ -722,6 +727,7 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."sigma_c", 0.3..=10.0 "px", lines.sigma_c),
     spec!(num "lines"."sigma_m", 0.5..=20.0 "px", lines.sigma_m),
     spec!(num "lines"."rho", 0.5..=1.0 "", lines.rho),
+    spec!(num "lines"."nose_rho", 0.5..=1.0 "", lines.nose_rho),
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
     spec!(num "lines"."tau_low", 0.01..=1.0 "", lines.tau_low),
     spec!(int "lines"."passes", 1..=4, "", u32, lines.passes),
