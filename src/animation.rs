@@ -34,6 +34,7 @@ use crate::raster::dt::Metric;
 use crate::raster::luma::luma_of;
 use crate::raster::{round_u8, Bitmap, GrayF};
 use crate::render::coverage::{render_frame, Coverage, LumaCanvas, Surface};
+use crate::render::paint::{encode_grey_png, encode_png};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
 use crate::render::lottie::{lottie_json, tgs, LottieTiming, TgsError};
@@ -149,6 +150,9 @@ pub enum AnimationError {
     /// Writing the animated PNG failed.
     #[error("could not write the animated PNG: {0}")]
     Png(String),
+    /// A frame could not be encoded as PNG.
+    #[error("could not encode frame {0} as PNG")]
+    FramePng(usize),
     /// The animation does not fit Telegram's sticker limits.
     #[error(transparent)]
     Tgs(#[from] TgsError),
@@ -706,6 +710,67 @@ impl Animation {
         E: From<AnimationError>,
     {
         self.each_frame(work, sink)
+    }
+
+    /// Every frame in play order as the bytes of a PNG file (fast
+    /// compression), rendered and encoded in parallel; `sink(i, png)` runs
+    /// on the calling thread for each frame in order. 8-bit grey when the
+    /// style's paper and inks are all grey, as a black-and-white style's
+    /// are: those frames are rendered straight to grey (a quarter of the
+    /// bytes of RGBA to paint, and no pass to find them grey), the same
+    /// bytes as [`encode_png`] of the RGBA canvas. Else RGB, as
+    /// [`encode_png`] writes it. Errors: `sink`'s, and an encoding failure.
+    /// Cost: one render and one PNG encoding per frame.
+    pub fn for_each_frame_png<E>(
+        &self,
+        mut sink: impl FnMut(usize, &[u8]) -> Result<(), E>,
+    ) -> Result<(), E>
+    where
+        E: From<AnimationError>,
+    {
+        let checked = |i: usize, png: &mut Vec<u8>| {
+            if png.is_empty() {
+                return Err(AnimationError::FramePng(i).into());
+            }
+            sink(i, png)
+        };
+        // An in-memory encoding of a valid canvas does not fail; if it
+        // did, the buffer is left empty and `checked` reports it.
+        if self.is_grey() {
+            let (w, h) = (self.width, self.height);
+            self.each_frame(
+                |_, canvas: &LumaCanvas, png: &mut Vec<u8>| {
+                    if encode_grey_png(canvas.data(), w, h, true, png).is_err() {
+                        png.clear();
+                    }
+                },
+                checked,
+            )
+        } else {
+            self.each_frame(
+                |_, pixmap: &Pixmap, png: &mut Vec<u8>| {
+                    if encode_png(pixmap, true, png).is_err() {
+                        png.clear();
+                    }
+                },
+                checked,
+            )
+        }
+    }
+
+    /// Whether every colour the frames can hold is grey: the paper and each
+    /// ink of the style (a grey blended over grey stays grey).
+    fn is_grey(&self) -> bool {
+        let s = &self.style;
+        let colours = [
+            s.paper.color,
+            s.base.color,
+            s.lines.color,
+            s.hatch.color,
+            s.detail.color,
+        ];
+        let grey = |[r, g, b]: [u8; 3]| r == g && g == b;
+        grey(self.paper) && grey(self.ink) && colours.iter().all(|c| grey([c.r, c.g, c.b]))
     }
 
     /// [`Animation::for_each_frame`] on any kind of canvas.

@@ -11,7 +11,6 @@ use linemorph::morph::Correspondences;
 use linemorph::raster::dt::Metric;
 use linemorph::raster::Bitmap;
 use linemorph::render::html::player_html;
-use linemorph::render::paint::encode_png;
 use linemorph::render::smil::{animated_svg, RepeatMode, Timing};
 use rayon::prelude::*;
 
@@ -459,25 +458,11 @@ fn write_animation(
             progress.restart(frames as u64, "frames");
             let folder = FrameFolder::create(&flags.output)?;
             let digits = (frames.saturating_sub(1)).to_string().len().max(3);
-            anim.for_each_frame(
-                |_, pixmap, png: &mut Vec<u8>| {
-                    // An in-memory encode of a valid canvas does not fail;
-                    // if it did, the empty buffer is caught below.
-                    if encode_png(pixmap, true, png).is_err() {
-                        png.clear();
-                    }
-                },
-                |i, png| {
-                    if png.is_empty() {
-                        return Err(CliError::internal(format!(
-                            "cannot encode frame {i} as PNG"
-                        )));
-                    }
-                    folder.write(&format!("frame_{i:0digits$}.png"), png)?;
-                    progress.set(i + 1);
-                    Ok(())
-                },
-            )?;
+            anim.for_each_frame_png(|i, png| {
+                folder.write(&format!("frame_{i:0digits$}.png"), png)?;
+                progress.set(i + 1);
+                Ok::<(), CliError>(())
+            })?;
             staged.add_folder(folder);
         }
     }

@@ -171,30 +171,52 @@ pub fn to_rgb(pixmap: &Pixmap) -> image::RgbImage {
 /// `fast` trades size for speed (animation frames). Cost: one pass to
 /// test and pack the pixels, then the encoder's.
 pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), image::ImageError> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    use image::{ExtendedColorType, ImageEncoder};
     let px = pixmap.data();
-    let grey = px.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
-    let (raw, colour): (Vec<u8>, _) = if grey {
-        (
-            px.chunks_exact(4).map(|p| p[0]).collect(),
-            ExtendedColorType::L8,
-        )
-    } else {
-        (to_rgb(pixmap).into_raw(), ExtendedColorType::Rgb8)
-    };
+    let (w, h) = (pixmap.width(), pixmap.height());
+    if px.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]) {
+        let luma: Vec<u8> = px.chunks_exact(4).map(|p| p[0]).collect();
+        return encode_png_as(&luma, w, h, image::ExtendedColorType::L8, fast, out);
+    }
+    encode_png_as(
+        to_rgb(pixmap).as_raw(),
+        w,
+        h,
+        image::ExtendedColorType::Rgb8,
+        fast,
+        out,
+    )
+}
+
+/// An 8-bit grey image (`w × h` bytes, row-major) as PNG into `out`,
+/// exactly as [`encode_png`] writes a grey canvas. Cost: the encoder's.
+pub fn encode_grey_png(
+    luma: &[u8],
+    w: u32,
+    h: u32,
+    fast: bool,
+    out: &mut Vec<u8>,
+) -> Result<(), image::ImageError> {
+    encode_png_as(luma, w, h, image::ExtendedColorType::L8, fast, out)
+}
+
+fn encode_png_as(
+    raw: &[u8],
+    w: u32,
+    h: u32,
+    colour: image::ExtendedColorType,
+    fast: bool,
+    out: &mut Vec<u8>,
+) -> Result<(), image::ImageError> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
     out.clear();
     let compression = if fast {
         CompressionType::Fast
     } else {
         CompressionType::Default
     };
-    PngEncoder::new_with_quality(&mut *out, compression, FilterType::Adaptive).write_image(
-        &raw,
-        pixmap.width(),
-        pixmap.height(),
-        colour,
-    )
+    PngEncoder::new_with_quality(&mut *out, compression, FilterType::Adaptive)
+        .write_image(raw, w, h, colour)
 }
 
 #[cfg(test)]
