@@ -208,7 +208,10 @@ fn opacity_str(v: f32) -> String {
 fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
     if same_structure(&a.paths, &b.paths) {
         let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
-        let p = item_path(a);
+        // The base `d` (what a static renderer shows, and where a `to`
+        // animation starts) is the first keyframe's data too: its
+        // collapsed sub-paths in whole pixels draw nothing either way.
+        let p = item_path(a).set("d", da.clone());
         if da == db {
             return g.add(p);
         }
