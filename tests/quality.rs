@@ -37,10 +37,10 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.685,
-        groups: [0.719, 0.650, 0.625, 0.846, 0.583],
+        features: 0.669,
+        groups: [0.719, 0.650, 0.625, 0.769, 0.583],
         specks: 1,
-        ink: 0.205,
+        ink: 0.207,
     },
     Today {
         photo: "freckles.jpg",
@@ -55,28 +55,28 @@ const TODAY: [Today; 6] = [
         features: 0.739,
         groups: [0.906, 0.750, 0.725, 0.538, 0.778],
         specks: 10,
-        ink: 0.191,
+        ink: 0.192,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.707,
-        groups: [0.906, 0.700, 0.750, 0.846, 0.333],
+        features: 0.692,
+        groups: [0.906, 0.700, 0.750, 0.769, 0.333],
         specks: 5,
         ink: 0.107,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.752,
-        groups: [0.938, 0.600, 0.925, 0.769, 0.528],
-        specks: 4,
+        features: 0.757,
+        groups: [0.938, 0.600, 0.950, 0.769, 0.528],
+        specks: 5,
         ink: 0.099,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.632,
-        groups: [0.750, 0.850, 0.500, 0.615, 0.444],
-        specks: 7,
-        ink: 0.123,
+        features: 0.637,
+        groups: [0.750, 0.850, 0.525, 0.615, 0.444],
+        specks: 6,
+        ink: 0.124,
     },
 ];
 

@@ -23,6 +23,10 @@ const FRACTIONS: [(WindowName, f32, f32, f32, f32); 5] = [
 const EYE_Y: f32 = 0.35;
 const EYE_DX: f32 = 0.22;
 
+/// The distance between the eyes' centres that the face box assumes, as a
+/// fraction of its width.
+pub const EYE_SPACING: f32 = 2.0 * EYE_DX;
+
 /// Places the five windows as fixed fractions of `face`, clipped to a
 /// `width × height` photo. Cost: constant.
 pub fn layout_from_face(face: Rect, width: u32, height: u32) -> Layout {

@@ -11,7 +11,7 @@ mod regions;
 
 pub use align::{is_aligned, Similarity};
 pub use detect::detect_face;
-pub use layout::{layout_from_face, refine_eyes};
+pub use layout::{layout_from_face, refine_eyes, EYE_SPACING};
 pub use regions::{parse_regions, regions_json};
 
 use serde::{Deserialize, Serialize};

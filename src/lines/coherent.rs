@@ -24,7 +24,7 @@ use image::GrayImage;
 use super::bezier::Point;
 use super::outline::{trace_outlines, Contour};
 use super::track::{chain_length, track};
-use crate::face::Rect;
+use crate::face::{Rect, EYE_SPACING};
 use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
     fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, Fdog, FdogParams,
@@ -189,7 +189,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
     // the rest of the face, where the same floor would draw every crease
     // and shading contour of the skin.
     let rho_map = (params.nose_rho != params.fdog.rho)
-        .then(|| nose_zone(eyes))
+        .then(|| nose_zone(face, eyes))
         .flatten()
         .map(|zone| {
             zone.rho_map(
@@ -340,23 +340,27 @@ fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usiz
     }
 }
 
-/// Where the nose is, from the two eye windows (photo pixels): below the
-/// midpoint of the eyes' centres, from 0.3 to 0.75 of the distance `d`
-/// between them (to the nostrils; further down the upper lip's shading
-/// would be drawn as a moustache), and 0.32 `d` to each side (the wings
-/// span about 0.55 `d` on an adult face). Anchored on the eyes, which are found in the photo,
-/// rather than on the face box, so that a tilted or upturned face keeps
-/// the zone on its nose. `None` unless there are two eyes apart.
-pub fn nose_zone(eyes: &[Rect]) -> Option<NoseZone> {
+/// Where the nose is (photo pixels), with `d` the eyes' distance the face
+/// box assumes ([`EYE_SPACING`] of its width): below the midpoint of the
+/// two eye windows' centres, from 0.3 to 0.75 `d` (to the nostrils;
+/// further down the upper lip's shading would be drawn as a moustache), and
+/// 0.32 `d` to each side (the wings span about 0.55 `d` on an adult face).
+/// Placed by the eyes, which are found in the photo, so that a tilted or
+/// upturned face keeps the zone on its nose; sized by the face box, which
+/// is steadier than the eyes' own distance (an eye window drawn to a brow
+/// or a lash shadow moves by up to 8 % of the face, and so would shrink
+/// the zone off the nose; the midpoint moves half as far). `None` unless
+/// there are two eyes and a face box.
+pub fn nose_zone(face: Rect, eyes: &[Rect]) -> Option<NoseZone> {
     let [a, b] = eyes else {
         return None;
     };
-    let centre = |r: &Rect| [r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0];
-    let (a, b) = (centre(a), centre(b));
-    let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let d = EYE_SPACING * face.w as f32;
     if d.is_nan() || d < 1.0 {
         return None;
     }
+    let centre = |r: &Rect| [r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0];
+    let (a, b) = (centre(a), centre(b));
     let (cx, cy) = ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0);
     Some(NoseZone {
         x0: cx - 0.32 * d,
@@ -648,24 +652,36 @@ mod tests {
             w: 80,
             h: 60,
         };
-        // Eyes 100 px apart, centred on (160, 110).
-        let z = nose_zone(&[eye(210, 110), eye(110, 110)]).unwrap();
-        assert_eq!((z.x0, z.x1, z.y0, z.y1), (128.0, 192.0, 140.0, 185.0));
+        // A face box 250 wide: the eyes 110 px apart, as it assumes them.
+        let face = Rect {
+            x: 35,
+            y: 20,
+            w: 250,
+            h: 250,
+        };
+        let z = nose_zone(face, &[eye(215, 110), eye(105, 110)]).unwrap();
+        assert_eq!((z.x0, z.x1, z.y0, z.y1), (124.8, 195.2, 143.0, 192.5));
         assert_eq!(z.weight(160.0, 170.0), 1.0);
-        assert_eq!(z.weight(128.0, 140.0), 1.0);
-        // A feather of 8 px: half-way at 4 px out, nothing at 8.
-        assert!((z.weight(160.0, 189.0) - 0.5).abs() < 1e-6);
-        assert_eq!(z.weight(160.0, 193.0), 0.0);
+        assert_eq!(z.weight(124.8, 143.0), 1.0);
+        // A feather of 8.8 px: half-way at 4.4 px out, nothing beyond.
+        assert!((z.weight(160.0, 196.9) - 0.5).abs() < 1e-4);
+        assert_eq!(z.weight(160.0, 202.0), 0.0);
         assert_eq!(z.weight(160.0, 110.0), 0.0);
         assert_eq!(z.weight(60.0, 170.0), 0.0);
         // A tilted pair: the zone follows the midpoint.
-        let t = nose_zone(&[eye(210, 130), eye(110, 90)]).unwrap();
+        let t = nose_zone(face, &[eye(215, 130), eye(105, 90)]).unwrap();
         assert!(((t.x0 + t.x1) / 2.0 - 160.0).abs() < 1e-4);
-        assert!(t.y0 > 110.0 + 0.3 * 100.0);
-        // Without two distinct eyes there is no zone.
-        assert_eq!(nose_zone(&[eye(110, 110)]), None);
-        assert_eq!(nose_zone(&[]), None);
-        assert_eq!(nose_zone(&[eye(110, 110), eye(110, 110)]), None);
+        assert!((t.y0 - (110.0 + 0.3 * 110.0)).abs() < 1e-4);
+        // An eye window drawn off its eye moves the zone half as far and
+        // leaves its size.
+        let off = nose_zone(face, &[eye(195, 110), eye(105, 110)]).unwrap();
+        assert!(((off.x0 + off.x1) / 2.0 - 150.0).abs() < 1e-4);
+        assert!((off.x1 - off.x0 - (z.x1 - z.x0)).abs() < 1e-4);
+        // Without two eyes, or without a face, there is no zone.
+        assert_eq!(nose_zone(face, &[eye(110, 110)]), None);
+        assert_eq!(nose_zone(face, &[]), None);
+        let none = Rect { w: 0, ..face };
+        assert_eq!(nose_zone(none, &[eye(215, 110), eye(105, 110)]), None);
     }
 
     #[test]
