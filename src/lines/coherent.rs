@@ -14,7 +14,9 @@
 //! an artist draws the face in full and the rest sparingly. Soft contours
 //! of the face (a jaw against the neck, the side of a nose), too wide for
 //! σc, are found by a second FDoG at half the size; its lines are added on
-//! the face where the fine scale has nothing near. The ink is split into
+//! the face where the fine scale has nothing near. The nose, whose wings
+//! and nostrils are soft shading edges, is filtered with a lower contrast
+//! floor ([`LineParams::nose_rho`] in [`nose_zone`]). The ink is split into
 //! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
 //! lash lines, dark hair) and thin lines, which are thinned and tracked.
 //! Everything is returned in photo pixels.
@@ -356,7 +358,7 @@ pub fn nose_zone(face: Rect, eyes: &[Rect]) -> Option<NoseZone> {
         return None;
     };
     let d = EYE_SPACING * face.w as f32;
-    if d.is_nan() || d < 1.0 {
+    if d < 1.0 {
         return None;
     }
     let centre = |r: &Rect| [r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0];

@@ -39,7 +39,7 @@ const BANDS: usize = 4;
 /// gives a line under a pixel wide a third less ink and some wider ones
 /// more, where librsvg and Chromium give what the geometry says, and
 /// hatching's tone is nothing but that coverage); outputs over 16 Mpx are
-/// drawn at their size. The rows are drawn in [`BANDS`] bands on the rayon
+/// drawn at their size. The rows are drawn in `BANDS` bands on the rayon
 /// pool. `None` when the output would be too large for tiny-skia. Cost:
 /// O(4 × output pixels + bands × path segments); memory 4 bytes per
 /// output pixel and 16 per pixel of the bands being drawn.
