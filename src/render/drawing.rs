@@ -211,7 +211,7 @@ impl Drawing {
     }
 
     /// The drawing `t` (`0..=1`) of the way to `other`, item by item as an
-    /// animated SVG plays it (item by item); `None` unless it
+    /// animated SVG plays it; `None` unless it
     /// [interpolates](Drawing::interpolates_to) to it. Cost: linear in the
     /// points.
     pub fn lerp(&self, other: &Drawing, t: f32) -> Option<Drawing> {
