@@ -374,8 +374,9 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
     let dir = scratch("anim");
     let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
     // Played once: a screenshot of a long animation right after load is at its
-    // start; a 0.1 s one is frozen at its end by the time of the screenshot
-    // (an <img>'s animation clock runs in real time, not virtual time).
+    // start; a 0.01 s one is frozen at its end by the time of the screenshot
+    // (an <img>'s animation clock runs in real time, not virtual time: a
+    // 0.1 s one was caught before its end on a loaded machine).
     let animation = |k: &str, fps: &str, out: &Path| {
         linemorph(&[
             "animate".as_ref(),
@@ -395,7 +396,7 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
     let (long, short) = (dir.join("long.svg"), dir.join("short.svg"));
     // 600 s: however slow the machine, a screenshot after load is at t ≈ 0.
     animation("600", "1", &long);
-    animation("3", "30", &short);
+    animation("1", "100", &short);
     let frames = dir.join("frames/");
     animation("1", "30", &frames);
     let s0 = image::open(frames.join("frame_000.png")).unwrap().to_rgb8();
