@@ -759,18 +759,19 @@ impl Animation {
     }
 
     /// Whether every colour the frames can hold is grey: the paper and each
-    /// ink of the style (a grey blended over grey stays grey).
+    /// ink of the style (a grey blended over grey stays grey; the paper and
+    /// the ink of pixel mode are the style's too).
     fn is_grey(&self) -> bool {
         let s = &self.style;
-        let colours = [
+        [
             s.paper.color,
             s.base.color,
             s.lines.color,
             s.hatch.color,
             s.detail.color,
-        ];
-        let grey = |[r, g, b]: [u8; 3]| r == g && g == b;
-        grey(self.paper) && grey(self.ink) && colours.iter().all(|c| grey([c.r, c.g, c.b]))
+        ]
+        .iter()
+        .all(|c| c.r == c.g && c.g == c.b)
     }
 
     /// [`Animation::for_each_frame`] on any kind of canvas.

@@ -263,15 +263,19 @@ mod tests {
         out
     }
 
-    #[test]
-    fn runs_matched_in_one_step_write_the_same_codes() {
-        let mut seed = 11u32;
-        let mut rand = || {
+    /// A deterministic xorshift32 source from `seed`.
+    fn xorshift(mut seed: u32) -> impl FnMut() -> u32 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 17;
             seed ^= seed << 5;
             seed
-        };
+        }
+    }
+
+    #[test]
+    fn runs_matched_in_one_step_write_the_same_codes() {
+        let mut rand = xorshift(11);
         // Runs of every length, of a few values, with noise between; long
         // enough to fill the dictionary many times; and values past the
         // alphabet.
@@ -312,13 +316,7 @@ mod tests {
 
     #[test]
     fn decodes_to_the_input() {
-        let mut seed = 7u32;
-        let mut rand = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed
-        };
+        let mut rand = xorshift(7);
         let noise: Vec<u8> = (0..200_704).map(|_| (rand() % 17) as u8).collect();
         let runs: Vec<u8> = (0..300_032).map(|i| ((i / 997) % 16) as u8).collect();
         let flat = vec![16u8; 1 << 20];

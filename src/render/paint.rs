@@ -175,7 +175,7 @@ pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), 
     let (w, h) = (pixmap.width(), pixmap.height());
     if px.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]) {
         let luma: Vec<u8> = px.chunks_exact(4).map(|p| p[0]).collect();
-        return encode_png_as(&luma, w, h, image::ExtendedColorType::L8, fast, out);
+        return encode_grey_png(&luma, w, h, fast, out);
     }
     encode_png_as(
         to_rgb(pixmap).as_raw(),
