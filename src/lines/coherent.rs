@@ -344,7 +344,7 @@ fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usiz
 
 /// Where the nose is (photo pixels), with `d` the eyes' distance the face
 /// box assumes ([`EYE_SPACING`] of its width): below the midpoint of the
-/// two eye windows' centres, from 0.3 to 0.75 `d` (to the nostrils;
+/// two eye windows' centres, from 0.3 to 0.7 `d` (to the nostrils;
 /// further down the upper lip's shading would be drawn as a moustache), and
 /// 0.32 `d` to each side (the wings span about 0.55 `d` on an adult face).
 /// Placed by the eyes, which are found in the photo, so that a tilted or
@@ -368,7 +368,7 @@ pub fn nose_zone(face: Rect, eyes: &[Rect]) -> Option<NoseZone> {
         x0: cx - 0.32 * d,
         x1: cx + 0.32 * d,
         y0: cy + 0.3 * d,
-        y1: cy + 0.75 * d,
+        y1: cy + 0.7 * d,
         feather: 0.08 * d,
     })
 }
@@ -662,12 +662,12 @@ mod tests {
             h: 250,
         };
         let z = nose_zone(face, &[eye(215, 110), eye(105, 110)]).unwrap();
-        assert_eq!((z.x0, z.x1, z.y0, z.y1), (124.8, 195.2, 143.0, 192.5));
+        assert_eq!((z.x0, z.x1, z.y0, z.y1), (124.8, 195.2, 143.0, 187.0));
         assert_eq!(z.weight(160.0, 170.0), 1.0);
         assert_eq!(z.weight(124.8, 143.0), 1.0);
         // A feather of 8.8 px: half-way at 4.4 px out, nothing beyond.
-        assert!((z.weight(160.0, 196.9) - 0.5).abs() < 1e-4);
-        assert_eq!(z.weight(160.0, 202.0), 0.0);
+        assert!((z.weight(160.0, 191.4) - 0.5).abs() < 1e-4);
+        assert_eq!(z.weight(160.0, 196.0), 0.0);
         assert_eq!(z.weight(160.0, 110.0), 0.0);
         assert_eq!(z.weight(60.0, 170.0), 0.0);
         // A tilted pair: the zone follows the midpoint.
