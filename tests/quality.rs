@@ -22,8 +22,8 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 /// Ink is luma below this, as in `quality.py`.
 const INK_BELOW: u8 = 128;
 
-/// Today's values per sample (line-drawing, as last measured: raised when
-/// the nose was given its own contrast floor), from which the bounds are
+/// Today's values per sample (line-drawing, as last measured: when the
+/// line layer's tracks were joined through junctions), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -39,44 +39,44 @@ const TODAY: [Today; 6] = [
         photo: "astronaut.png",
         features: 0.669,
         groups: [0.719, 0.650, 0.625, 0.769, 0.583],
-        specks: 1,
-        ink: 0.208,
+        specks: 0,
+        ink: 0.201,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.725,
-        groups: [0.969, 0.650, 0.725, 0.615, 0.667],
+        features: 0.720,
+        groups: [0.969, 0.650, 0.725, 0.615, 0.639],
         // The freckles, drawn as dots, are most of these.
         specks: 25,
-        ink: 0.096,
+        ink: 0.094,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.739,
-        groups: [0.906, 0.750, 0.725, 0.538, 0.778],
-        specks: 10,
-        ink: 0.190,
+        features: 0.730,
+        groups: [0.938, 0.750, 0.675, 0.538, 0.750],
+        specks: 9,
+        ink: 0.191,
     },
     Today {
         photo: "woman_crying.png",
         features: 0.692,
         groups: [0.906, 0.700, 0.750, 0.769, 0.333],
-        specks: 6,
+        specks: 4,
         ink: 0.106,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.752,
-        groups: [0.938, 0.600, 0.925, 0.769, 0.528],
-        specks: 4,
-        ink: 0.099,
+        features: 0.773,
+        groups: [0.938, 0.650, 0.925, 0.769, 0.583],
+        specks: 5,
+        ink: 0.102,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.627,
-        groups: [0.750, 0.850, 0.475, 0.615, 0.444],
-        specks: 7,
-        ink: 0.122,
+        features: 0.632,
+        groups: [0.750, 0.850, 0.500, 0.615, 0.444],
+        specks: 6,
+        ink: 0.124,
     },
 ];
 

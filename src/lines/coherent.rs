@@ -18,12 +18,15 @@
 //! and nostrils are soft shading edges, is filtered with a lower contrast
 //! floor ([`LineParams::nose_rho`] in [`nose_zone`]). The ink is split into
 //! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
-//! lash lines, dark hair) and thin lines, which are thinned and tracked.
+//! lash lines, dark hair) and thin lines, which are thinned and tracked;
+//! the tracks are joined through the junctions they cross by good
+//! continuation ([`super::join`]), so a line with a spur is one stroke.
 //! Everything is returned in photo pixels.
 
 use image::GrayImage;
 
 use super::bezier::Point;
+use super::join::join_through;
 use super::outline::{trace_outlines, Contour};
 use super::track::{chain_length, track};
 use crate::face::{Rect, EYE_SPACING};
@@ -264,9 +267,11 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
     let free = |p: Option<&(u32, u32)>| {
         p.is_some_and(|&(x, y)| skeleton.ink_neighbours8(x as usize, y as usize) <= 1)
     };
+    // A line is one stroke through a junction it crosses, not two that
+    // stop there.
+    let chains = join_through(tracks.lines, |p| free(Some(&p)));
     let to_photo = |(x, y): (u32, u32)| [(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit];
-    let lines = tracks
-        .lines
+    let lines = chains
         .into_iter()
         .filter_map(|chain| {
             let length = chain_length(&chain.points, chain.closed) as f32;

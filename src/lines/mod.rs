@@ -4,6 +4,7 @@ pub mod bezier;
 pub mod coherent;
 pub mod fit;
 pub mod flrec;
+pub mod join;
 pub mod outline;
 pub mod track;
 
