@@ -25,7 +25,8 @@ pub struct Stroke {
     /// Whether it is a closed loop.
     pub closed: bool,
     /// The samples it was fitted to: the skeleton pixels' centres, photo
-    /// pixels. The morph moves these and refits with the same structure.
+    /// pixels (for a line of the line layer, with the staircase smoothed
+    /// out). The morph moves these and refits with the same structure.
     pub samples: Vec<Point>,
     /// The fit: cubic segments and the structure that produced them.
     pub fit: Fit,

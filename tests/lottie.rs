@@ -200,12 +200,28 @@ fn stickers_read_back_and_are_refused_beyond_telegrams_limits() {
     let text = gunzip(&lines);
     check(&text, 60.0, (512, 512), 121.0);
 
-    // Too large: pen-and-ink's hatching has more paths than 64 KB hold.
-    let big = dir.join("ink.tgs");
+    // Pen-and-ink's hatching fits for two keyframes, but not for three:
+    // each keyframe's hatching is its own paths.
+    let ink = dir.join("ink.tgs");
+    run(&[
+        "animate",
+        a,
+        b,
+        "-s",
+        "pen-and-ink",
+        "--quiet",
+        "-o",
+        ink.to_str().unwrap(),
+    ]);
+    assert!(std::fs::metadata(&ink).unwrap().len() <= 64 * 1024);
+    let big = dir.join("ink3.tgs");
     let out = linemorph(&[
         "animate",
         a,
         b,
+        a,
+        "-k",
+        "30",
         "-s",
         "pen-and-ink",
         "--quiet",

@@ -23,7 +23,8 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// line layer's tracks were joined through junctions), from which the bounds are
+/// line layer's tracks were joined through junctions and their staircase
+/// smoothed), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -37,46 +38,46 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.669,
-        groups: [0.719, 0.650, 0.625, 0.769, 0.583],
-        specks: 0,
-        ink: 0.201,
+        features: 0.670,
+        groups: [0.719, 0.650, 0.600, 0.769, 0.611],
+        specks: 2,
+        ink: 0.200,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.720,
-        groups: [0.969, 0.650, 0.725, 0.615, 0.639],
+        features: 0.730,
+        groups: [0.969, 0.650, 0.750, 0.615, 0.667],
         // The freckles, drawn as dots, are most of these.
-        specks: 25,
-        ink: 0.094,
+        specks: 29,
+        ink: 0.093,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.730,
-        groups: [0.938, 0.750, 0.675, 0.538, 0.750],
-        specks: 9,
-        ink: 0.191,
+        features: 0.714,
+        groups: [0.906, 0.700, 0.675, 0.538, 0.750],
+        specks: 10,
+        ink: 0.188,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.692,
-        groups: [0.906, 0.700, 0.750, 0.769, 0.333],
+        features: 0.681,
+        groups: [0.906, 0.700, 0.725, 0.769, 0.306],
         specks: 4,
-        ink: 0.106,
+        ink: 0.103,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.773,
-        groups: [0.938, 0.650, 0.925, 0.769, 0.583],
+        features: 0.746,
+        groups: [0.906, 0.600, 0.925, 0.769, 0.528],
         specks: 5,
-        ink: 0.102,
+        ink: 0.098,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.632,
-        groups: [0.750, 0.850, 0.500, 0.615, 0.444],
-        specks: 6,
-        ink: 0.124,
+        features: 0.622,
+        groups: [0.750, 0.850, 0.450, 0.615, 0.444],
+        specks: 8,
+        ink: 0.119,
     },
 ];
 
