@@ -23,8 +23,8 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// line layer's tracks were joined through junctions and their staircase
-/// smoothed), from which the bounds are
+/// line layer's pinholes were filled, its tracks joined through junctions
+/// and their staircase smoothed), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -41,43 +41,43 @@ const TODAY: [Today; 6] = [
         features: 0.670,
         groups: [0.719, 0.650, 0.600, 0.769, 0.611],
         specks: 2,
-        ink: 0.200,
+        ink: 0.201,
     },
     Today {
         photo: "freckles.jpg",
         features: 0.730,
         groups: [0.969, 0.650, 0.750, 0.615, 0.667],
         // The freckles, drawn as dots, are most of these.
-        specks: 29,
-        ink: 0.093,
+        specks: 30,
+        ink: 0.095,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.714,
-        groups: [0.906, 0.700, 0.675, 0.538, 0.750],
-        specks: 10,
-        ink: 0.188,
+        features: 0.720,
+        groups: [0.938, 0.700, 0.675, 0.538, 0.750],
+        specks: 9,
+        ink: 0.189,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.681,
-        groups: [0.906, 0.700, 0.725, 0.769, 0.306],
-        specks: 4,
+        features: 0.687,
+        groups: [0.906, 0.700, 0.725, 0.769, 0.333],
+        specks: 5,
         ink: 0.103,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.746,
-        groups: [0.906, 0.600, 0.925, 0.769, 0.528],
-        specks: 5,
-        ink: 0.098,
+        features: 0.755,
+        groups: [0.875, 0.650, 0.925, 0.769, 0.556],
+        specks: 3,
+        ink: 0.102,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.622,
-        groups: [0.750, 0.850, 0.450, 0.615, 0.444],
+        features: 0.643,
+        groups: [0.750, 0.850, 0.500, 0.615, 0.500],
         specks: 8,
-        ink: 0.119,
+        ink: 0.123,
     },
 ];
 

@@ -16,7 +16,8 @@
 //! σc, are found by a second FDoG at half the size; its lines are added on
 //! the face where the fine scale has nothing near. The nose, whose wings
 //! and nostrils are soft shading edges, is filtered with a lower contrast
-//! floor ([`LineParams::nose_rho`] in [`nose_zone`]). The ink is split into
+//! floor ([`LineParams::nose_rho`] in [`nose_zone`]). Pinholes in the ink
+//! are filled ([`HOLE_SIDE`]), and it is split into
 //! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
 //! lash lines, dark hair) and thin lines, which are thinned and tracked;
 //! the tracks are joined through the junctions they cross by good
@@ -28,7 +29,7 @@ use image::GrayImage;
 
 use super::bezier::Point;
 use super::join::join_through;
-use super::outline::{trace_outlines, Contour};
+use super::outline::{fill_small_holes, trace_outlines, Contour};
 use super::track::{chain_length, track};
 use crate::face::{Rect, EYE_SPACING};
 use crate::raster::dt::feature_transform;
@@ -81,6 +82,11 @@ pub const MIN_FACE: f32 = 150.0;
 
 /// The most a small face is enlarged for the line layer.
 pub const MAX_ENLARGE: f32 = 2.0;
+
+/// Holes in the line layer's ink of fewer than (this fraction of the face
+/// width)² pixels are filled before thinning (8 pixels on a 250-px face):
+/// pinholes, not shapes. The white of an eye or a nostril is far larger.
+pub const HOLE_SIDE: f32 = 0.011;
 
 impl Default for LineParams {
     fn default() -> Self {
@@ -239,6 +245,12 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
             gap,
         );
     }
+    // Pinholes in the ink (where hair strands run into a contour and
+    // leave specks of paper between them) would thin into a ladder of tiny
+    // loops, which tracking cuts into pieces too short to draw: the
+    // contour would be lost along them. They are filled first.
+    let hole = (HOLE_SIDE * face_width / unit).powi(2).round().max(2.0);
+    ink = fill_small_holes(&ink, hole as usize);
     let (mut solid, mut thin_ink) = split_ink(&ink, params.solid_radius);
     // Small solid pieces (beads along a dark band of hair) draw as the line
     // they are part of; only areas of some size (brows, lash lines) are

@@ -129,6 +129,20 @@ pub fn remove_small_regions(bitmap: &Bitmap, min_area: usize) -> Bitmap {
     }
 }
 
+/// `bitmap` with every hole (4-connected paper not reaching the border) of
+/// fewer than `min_area` pixels turned to ink, and nothing else changed.
+/// Cost: O(pixels) time, one image-sized copy.
+pub fn fill_small_holes(bitmap: &Bitmap, min_area: usize) -> Bitmap {
+    let labels = Labels::new(Runs::of(bitmap));
+    match labels.recolour(
+        |(ink, size, bg)| !ink && !bg && size < min_area,
+        |(ink, size, bg)| ink || (!bg && size < min_area),
+    ) {
+        Some(l) => l.runs.to_bitmap(),
+        None => bitmap.clone(),
+    }
+}
+
 /// Signed shoelace area of a closed polygon in square pixels: positive for
 /// outer boundaries and negative for holes as returned here (clockwise on
 /// screen with `y` down is positive). Fewer than three points give 0.
@@ -837,6 +851,48 @@ mod tests {
         assert_eq!(summary, vec![(false, 25)]);
         // Larger than everything: nothing left.
         assert!(check(&b, 26).is_empty());
+    }
+
+    #[test]
+    fn filling_small_holes_keeps_speckles_and_open_paper() {
+        let b = bitmap(&[
+            "#.........",
+            "...####...",
+            "...#..#...",
+            "...####...",
+            "..........",
+            "..#####...",
+            "..#...#...",
+            "..#.#.#...",
+            "..#...#...",
+            "..#####...",
+        ]);
+        // Below 3: the 2-pixel hole is filled; the 8-pixel hole (the
+        // island is ink and stays), the speckle and the paper reaching the
+        // border stay.
+        let f = fill_small_holes(&b, 3);
+        assert_eq!(
+            f,
+            bitmap(&[
+                "#.........",
+                "...####...",
+                "...####...",
+                "...####...",
+                "..........",
+                "..#####...",
+                "..#...#...",
+                "..#.#.#...",
+                "..#...#...",
+                "..#####...",
+            ])
+        );
+        assert_eq!(fill_small_holes(&f, 3), f);
+        // Below 9: the ring around the island is filled too.
+        let g = fill_small_holes(&b, 9);
+        assert!((3..6).all(|x| g.get(x, 6) && g.get(x, 8)));
+        assert!(g.get(0, 0) && !g.get(9, 9));
+        // Nothing to fill: the same image.
+        assert_eq!(fill_small_holes(&b, 1), b);
     }
 
     #[test]
