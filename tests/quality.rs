@@ -40,7 +40,7 @@ const TODAY: [Today; 6] = [
         photo: "astronaut.png",
         features: 0.670,
         groups: [0.719, 0.650, 0.600, 0.769, 0.611],
-        specks: 2,
+        specks: 1,
         ink: 0.201,
     },
     Today {
@@ -56,7 +56,7 @@ const TODAY: [Today; 6] = [
         features: 0.720,
         groups: [0.938, 0.700, 0.675, 0.538, 0.750],
         specks: 9,
-        ink: 0.189,
+        ink: 0.190,
     },
     Today {
         photo: "woman_crying.png",
@@ -67,10 +67,10 @@ const TODAY: [Today; 6] = [
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.755,
-        groups: [0.875, 0.650, 0.925, 0.769, 0.556],
+        features: 0.773,
+        groups: [0.938, 0.650, 0.925, 0.769, 0.583],
         specks: 3,
-        ink: 0.102,
+        ink: 0.104,
     },
     Today {
         photo: "woman_smile.png",

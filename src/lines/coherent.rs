@@ -249,6 +249,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
     // leave specks of paper between them) would thin into a ladder of tiny
     // loops, which tracking cuts into pieces too short to draw: the
     // contour would be lost along them. They are filled first.
+    // A hole of one pixel is a pinhole on any face.
     let hole = (HOLE_SIDE * face_width / unit).powi(2).round().max(2.0);
     ink = fill_small_holes(&ink, hole as usize);
     let (mut solid, mut thin_ink) = split_ink(&ink, params.solid_radius);
@@ -550,11 +551,15 @@ fn coarse_lines(work: &GrayF, params: &LineParams) -> Vec<(usize, usize, f32)> {
 /// when `closed`; the two ends of an open line stay). A digital line steps
 /// by whole pixels, up to half a pixel off the edge it traces; fitted as
 /// they are, those steps use up the fit's tolerance and make it cut the
-/// line into many short curves that wobble with them. Smoothed, the steps
-/// of a shallow slope shrink to a quarter, the fit follows the edge with
-/// fewer, smoother curves (a fifth less path data for a morph), and a
-/// curve of radius `R` moves inwards by only about `1 / (4R)` pixels.
-/// Cost: O(points).
+/// line into many short curves that wobble with them. Smoothed, each step
+/// is spread over three points: the root-mean-square offset from the edge
+/// falls by three quarters on a slope of 1/3, by about 45 % on 1/4 and
+/// 1/5, and by 20 to 30 % on 1/2 and on a shallow 1/10 (whose steps are far
+/// apart). The fit then
+/// follows the edge with fewer, smoother curves (a fifth less path data
+/// for a morph), and a curve of radius `R` moves inwards by only about
+/// `1 / (4R)` pixels where it runs along the pixel grid, `1 / (2R)` where
+/// it runs diagonally. Cost: O(points).
 pub fn destaircased(points: &[Point], closed: bool) -> Vec<Point> {
     let n = points.len();
     if n < 3 {
@@ -852,18 +857,31 @@ mod tests {
 
     #[test]
     fn destaircasing_brings_a_digital_line_nearer_its_edge() {
-        // The pixel centres of the line y = x / 3, as a thinned skeleton
-        // steps along it.
-        let raw: Vec<Point> = (0..30)
-            .map(|x| [x as f32 + 0.5, (x as f32 / 3.0).round() + 0.5])
-            .collect();
-        let off = |p: &Point| (p[1] - 0.5 - (p[0] - 0.5) / 3.0).abs();
-        let worst = |v: &[Point]| v[1..v.len() - 1].iter().map(off).fold(0.0f32, f32::max);
+        // The pixel centres of lines y = m·x, as a thinned skeleton steps
+        // along them, and their root-mean-square offset from the line
+        // before and after.
+        let digital = |m: f32| -> Vec<Point> {
+            (0..60)
+                .map(|x| [x as f32 + 0.5, (x as f32 * m).round() + 0.5])
+                .collect()
+        };
+        let rms = |v: &[Point], m: f32| {
+            let inner = &v[1..v.len() - 1];
+            let sq: f32 = inner
+                .iter()
+                .map(|p| ((p[1] - 0.5) - m * (p[0] - 0.5)).powi(2) / (1.0 + m * m))
+                .sum();
+            (sq / inner.len() as f32).sqrt()
+        };
+        for (m, most) in [(0.5, 0.75), (1.0 / 3.0, 0.3), (0.25, 0.6), (0.1, 0.82)] {
+            let raw = digital(m);
+            let (before, after) = (rms(&raw, m), rms(&destaircased(&raw, false), m));
+            assert!(after < most * before, "slope {m}: {before} -> {after}");
+        }
+        let raw = digital(1.0 / 3.0);
         let smooth = destaircased(&raw, false);
-        assert!(worst(&raw) > 0.3);
-        assert!(worst(&smooth) < 0.17, "{}", worst(&smooth));
+        assert_eq!((smooth[0], smooth[59]), (raw[0], raw[59]));
         // The ends stay; a straight run stays straight.
-        assert_eq!((smooth[0], smooth[29]), (raw[0], raw[29]));
         let row: Vec<Point> = (0..8).map(|x| [x as f32, 4.0]).collect();
         assert_eq!(destaircased(&row, false), row);
         // A closed loop wraps: the corners of a square move in, by a

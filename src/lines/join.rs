@@ -14,23 +14,32 @@
 //!
 //! # Algorithm
 //!
-//! * Every end of an open chain that is not free (a free end is a true
-//!   endpoint of the skeleton, told by the caller) is at a junction. Ends
-//!   whose pixels are within Chebyshev distance 2 of each other are at the
-//!   same junction (a walk stops on a junction's hub, the others start
-//!   beside it), grouped transitively.
+//! * Only ends that are not free are joined (a free end is a true endpoint
+//!   of the skeleton, told by the caller): ends at a junction, and the
+//!   rarer ends of walks that stopped at a dead end. Two such ends may
+//!   join when their pixels are within Chebyshev distance 2 (a walk stops
+//!   on a junction's hub, the others start beside it).
 //! * The *outward direction* of an end is from the chain's point
-//!   [`DIRECTION_PX`] steps in to its end point. Two ends of one junction
-//!   continue each other when their outward directions are within
-//!   [`MAX_TURN_DEG`] of opposite. Pairs are taken greedily, straightest
-//!   first, each end at most once.
+//!   [`DIRECTION_PX`] steps in to its end point. Two ends continue each
+//!   other when their outward directions are within [`MAX_TURN_DEG`] of
+//!   opposite and the gap between them leads on from each (not back
+//!   along it, as between the side-by-side ends of two parallel lines).
+//!   The two ends of one chain join only when it is longer than twice
+//!   [`DIRECTION_PX`] (a loop hanging from a junction): a short piece
+//!   between two junctions has opposite directions at its ends by
+//!   construction. Pairs are taken greedily, straightest first, each end
+//!   at most once.
 //! * Linked chains are walked into one chain each, oriented along the walk;
 //!   where the two end pixels are not adjacent, the pixel between them is
-//!   inserted, so consecutive points stay 8-adjacent. A walk that comes
-//!   back to its start is a closed chain.
+//!   inserted (it may be paper, or the hub another line kept), so
+//!   consecutive points stay 8-adjacent. A walk that comes back to its
+//!   start is a closed chain.
 //!
 //! Closed chains and free ends are left alone. The output keeps the order
-//! of each walk's first chain. Cost: O(points) plus a hash lookup per end.
+//! of each walk's first chain; which chains are joined does not depend on
+//! the input order but where two pairs are equally straight. Cost:
+//! O(points), plus 25 hash lookups per end and a sort of the candidate
+//! pairs.
 //!
 //! Written by hand: which lines a drawing is made of is the heart of the
 //! look, and no crate decides it.
@@ -108,44 +117,32 @@ fn pair_ends(chains: &[Chain], ends: &[End]) -> HashMap<(usize, usize), End> {
     for (k, &p) in at.iter().enumerate() {
         by_pixel.entry(p).or_default().push(k);
     }
-    // The junctions: ends within distance 2, grouped transitively.
-    let mut parent: Vec<usize> = (0..ends.len()).collect();
-    fn root(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    for (k, &(x, y)) in at.iter().enumerate() {
-        for qy in y.saturating_sub(2)..=y + 2 {
-            for qx in x.saturating_sub(2)..=x + 2 {
-                for &m in by_pixel.get(&(qx, qy)).into_iter().flatten() {
-                    let (a, b) = (root(&mut parent, k), root(&mut parent, m));
-                    parent[a.max(b)] = a.min(b);
-                }
-            }
-        }
-    }
-    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
-    for k in 0..ends.len() {
-        groups.entry(root(&mut parent, k)).or_default().push(k);
-    }
     let limit = -MAX_TURN_DEG.to_radians().cos();
     let mut candidates: Vec<(f32, usize, usize)> = Vec::new();
-    for members in groups.values() {
-        for (u, &k) in members.iter().enumerate() {
-            for &m in &members[u + 1..] {
-                if chebyshev(at[k], at[m]) > 2 {
-                    continue;
-                }
-                let (Some(a), Some(b)) = (outward(chains, ends[k]), outward(chains, ends[m]))
-                else {
-                    continue;
-                };
-                let straightness = a[0] * b[0] + a[1] * b[1];
-                if straightness <= limit {
-                    candidates.push((straightness, k.min(m), k.max(m)));
+    for (k, &(x, y)) in at.iter().enumerate() {
+        let Some(a) = outward(chains, ends[k]) else {
+            continue;
+        };
+        for qy in y.saturating_sub(2)..=y.saturating_add(2) {
+            for qx in x.saturating_sub(2)..=x.saturating_add(2) {
+                for &m in by_pixel.get(&(qx, qy)).into_iter().flatten() {
+                    if m <= k || !may_join(chains, ends[k], ends[m]) {
+                        continue;
+                    }
+                    let Some(b) = outward(chains, ends[m]) else {
+                        continue;
+                    };
+                    // The gap must lead on from each end, not back along
+                    // it: two parallel lines whose ends lie side by side
+                    // point the same way but are not one line.
+                    let gap = [qx as f32 - x as f32, qy as f32 - y as f32];
+                    if gap[0] * a[0] + gap[1] * a[1] < 0.0 || gap[0] * b[0] + gap[1] * b[1] > 0.0 {
+                        continue;
+                    }
+                    let straightness = a[0] * b[0] + a[1] * b[1];
+                    if straightness <= limit {
+                        candidates.push((straightness, k, m));
+                    }
                 }
             }
         }
@@ -168,6 +165,16 @@ fn pair_ends(chains: &[Chain], ends: &[End]) -> HashMap<(usize, usize), End> {
     links
 }
 
+/// Whether two ends may be joined: any two ends of different chains, but
+/// the two ends of one chain only when it is long enough for their
+/// directions to be measured on points of their own. A short piece
+/// between two junctions has opposite outward directions at its two ends
+/// by construction, and would otherwise close on itself as the
+/// straightest pair of all.
+fn may_join(chains: &[Chain], a: End, b: End) -> bool {
+    a.chain != b.chain || chains[a.chain].points.len() > 2 * DIRECTION_PX
+}
+
 /// Appends `points` (reversed when entered at its last end) to `out`,
 /// bridging a gap of one pixel with the pixel between.
 fn append(out: &mut Vec<Pixel>, points: &[Pixel], reversed: bool) {
@@ -176,39 +183,44 @@ fn append(out: &mut Vec<Pixel>, points: &[Pixel], reversed: bool) {
     } else {
         points.first()
     };
+    // Chains from one skeleton share no pixel, but a joined chain must
+    // not repeat one either way.
+    let mut skip = 0;
     if let (Some(&last), Some(&first)) = (out.last(), first) {
         bridge(out, last, first);
+        skip = usize::from(last == first);
     }
     if reversed {
-        out.extend(points.iter().rev());
+        out.extend(points.iter().rev().skip(skip));
     } else {
-        out.extend_from_slice(points);
+        out.extend_from_slice(&points[skip..]);
     }
 }
 
-/// Pushes the pixel between `a` and `b` when they are two apart.
+/// Pushes the pixel between `a` and `b` when they are two apart (on a
+/// knight's step, the one rounded down, which touches both).
 fn bridge(out: &mut Vec<Pixel>, a: Pixel, b: Pixel) {
     if chebyshev(a, b) == 2 {
-        out.push(((a.0 + b.0) / 2, (a.1 + b.1) / 2));
+        let mid = |u: u32, v: u32| u.min(v) + u.abs_diff(v) / 2;
+        out.push((mid(a.0, b.0), mid(a.1, b.1)));
     }
 }
 
 /// Walks the links into joined chains.
 fn walk(chains: Vec<Chain>, links: &HashMap<(usize, usize), End>) -> Vec<Chain> {
     let n = chains.len();
-    let mut done = vec![false; n];
+    // A chain is taken out of its slot when it is walked.
+    let mut slots: Vec<Option<Chain>> = chains.into_iter().map(Some).collect();
     let mut out: Vec<(usize, Chain)> = Vec::new();
     // Walks from an unlinked end first, then what is left: cycles.
     for cycles in [false, true] {
         for start in 0..n {
-            if done[start] {
+            let Some(c) = slots[start].as_ref() else {
                 continue;
-            }
-            let c = &chains[start];
+            };
             let linked = |side| links.contains_key(&(start, side));
             let side = if c.closed || !(linked(0) || linked(1)) {
-                done[start] = true;
-                out.push((start, c.clone()));
+                out.extend(slots[start].take().map(|c| (start, c)));
                 continue;
             } else if !linked(0) {
                 0
@@ -222,11 +234,13 @@ fn walk(chains: Vec<Chain>, links: &HashMap<(usize, usize), End>) -> Vec<Chain> 
             let mut points = Vec::new();
             let (mut at, mut entered) = (start, side);
             let closed = loop {
-                done[at] = true;
-                append(&mut points, &chains[at].points, entered == 1);
+                let Some(c) = slots[at].take() else {
+                    break false;
+                };
+                append(&mut points, &c.points, entered == 1);
                 match links.get(&(at, 1 - entered)) {
                     Some(next) if next.chain == start => break true,
-                    Some(next) if !done[next.chain] => {
+                    Some(next) if slots[next.chain].is_some() => {
                         at = next.chain;
                         entered = next.side;
                     }
@@ -342,6 +356,55 @@ mod tests {
         assert!(joined[0].closed);
         assert!(adjacent(&joined[0]));
         assert_eq!(joined[0].points, ring);
+    }
+
+    #[test]
+    fn a_short_piece_between_junctions_stays_open_and_joins_its_neighbours() {
+        // Pieces of two and three pixels between two junctions, on their
+        // own: nothing to join them to, and they must not close on
+        // themselves.
+        for piece in [row(5, 5, 6), row(5, 5, 7)] {
+            let out = join_through(vec![chain(piece.clone())], |_| false);
+            assert_eq!(out, vec![chain(piece)]);
+        }
+        // Between two lines it carries on, whichever order they come in.
+        let (a, b, c) = (row(5, 0, 9), row(5, 10, 11), row(5, 12, 20));
+        let free = || free_at(vec![(0, 5), (20, 5)]);
+        for order in [[0, 1, 2], [1, 0, 2], [2, 1, 0], [1, 2, 0]] {
+            let pieces = [&a, &b, &c];
+            let input = order.iter().map(|&k| chain(pieces[k].clone())).collect();
+            let out = join_through(input, free());
+            assert_eq!(out.len(), 1, "{order:?}");
+            let mut points = out[0].points.clone();
+            if points[0] != (0, 5) {
+                points.reverse();
+            }
+            assert_eq!(points, row(5, 0, 20), "{order:?}");
+        }
+    }
+
+    #[test]
+    fn a_loop_hanging_from_a_junction_closes_on_itself() {
+        // The square ring from (0, 5) round to (0, 6), as one open chain
+        // whose two ends meet where a spur left.
+        let mut ring: Vec<Pixel> = (0..=5).rev().map(|y| (0, y)).collect();
+        ring.extend(row(0, 1, 10));
+        ring.extend(column(10, 1, 10));
+        ring.extend(row(10, 9, 0));
+        ring.extend((6..=9).rev().map(|y| (0, y)));
+        let out = join_through(vec![chain(ring.clone())], |_| false);
+        assert_eq!(out.len(), 1);
+        assert!(out[0].closed && adjacent(&out[0]));
+        assert_eq!(out[0].points, ring);
+    }
+
+    #[test]
+    fn parallel_lines_whose_ends_lie_side_by_side_stay_apart() {
+        // They point opposite ways, but the gap between their ends leads
+        // back along each: joined, they would draw a hairpin.
+        let lines = vec![chain(row(5, 2, 10)), chain(row(7, 16, 8))];
+        let free = free_at(vec![(2, 5), (16, 7)]);
+        assert_eq!(join_through(lines.clone(), free), lines);
     }
 
     #[test]

@@ -133,14 +133,19 @@ pub fn remove_small_regions(bitmap: &Bitmap, min_area: usize) -> Bitmap {
 /// fewer than `min_area` pixels turned to ink, and nothing else changed.
 /// Cost: O(pixels) time, one image-sized copy.
 pub fn fill_small_holes(bitmap: &Bitmap, min_area: usize) -> Bitmap {
-    let labels = Labels::new(Runs::of(bitmap));
-    match labels.recolour(
-        |(ink, size, bg)| !ink && !bg && size < min_area,
-        |(ink, size, bg)| ink || (!bg && size < min_area),
-    ) {
+    match filled(&Labels::new(Runs::of(bitmap)), min_area) {
         Some(l) => l.runs.to_bitmap(),
         None => bitmap.clone(),
     }
+}
+
+/// The labels with every hole of fewer than `min_area` pixels made ink, or
+/// `None` when there is none.
+fn filled(labels: &Labels, min_area: usize) -> Option<Labels> {
+    labels.recolour(
+        |(ink, size, bg)| !ink && !bg && size < min_area,
+        |(ink, size, bg)| ink || (!bg && size < min_area),
+    )
 }
 
 /// Signed shoelace area of a closed polygon in square pixels: positive for
@@ -430,10 +435,7 @@ fn clean(bitmap: &Bitmap, min_area: usize) -> (Option<Bitmap>, Labels) {
         labels = l;
         changed = true;
     }
-    if let Some(l) = labels.recolour(
-        |(ink, size, bg)| !ink && !bg && size < min_area,
-        |(ink, size, bg)| ink || (!bg && size < min_area),
-    ) {
+    if let Some(l) = filled(&labels, min_area) {
         labels = l;
         changed = true;
     }
