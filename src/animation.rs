@@ -645,27 +645,27 @@ impl Animation {
                 };
                 let surface = &mut canvas.surface;
                 match shade {
+                    // Most of a frame is bare paper: the canvas is cleared
+                    // to it at once, and only the ink is painted.
                     Shade::Bilevel => {
                         frame_bilevel_into(c, t, &mut canvas.bits);
                         let (on, off) = (mix(1.0), mix(0.0));
+                        surface.clear(off);
                         for (k, &b) in canvas.bits.as_slice().iter().enumerate() {
-                            surface.set(k, if b { on } else { off });
+                            if b {
+                                surface.set(k, on);
+                            }
                         }
                     }
                     Shade::Grey => {
                         frame_grey_into(c, t, &mut canvas.grey);
-                        // Most of a frame is bare paper, and the ink
-                        // saturates: only the grey between is mixed.
+                        // The ink saturates: only the grey between is mixed.
                         let (paper, ink) = (mix(0.0), mix(1.0));
+                        surface.clear(paper);
                         for (k, &g) in canvas.grey.as_slice().iter().enumerate() {
-                            let px = if g <= 0.0 {
-                                paper
-                            } else if g >= 1.0 {
-                                ink
-                            } else {
-                                mix(g)
-                            };
-                            surface.set(k, px);
+                            if g > 0.0 {
+                                surface.set(k, if g >= 1.0 { ink } else { mix(g) });
+                            }
                         }
                     }
                 }

@@ -338,20 +338,40 @@ pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
         out.as_mut_slice().fill(0.0);
     }
     let data = out.as_mut_slice();
-    let mut add = |x: f32, y: f32, weight: f32| {
+    let add = |data: &mut [f32], x: f32, y: f32, weight: f32| {
         // Zero weights are skipped so that a point on a pixel touches no
         // neighbour (and never a neighbour past the border).
         if weight > 0.0 && x >= 0.0 && y >= 0.0 && (x as usize) < w && (y as usize) < h {
             data[y as usize * w + x as usize] += weight;
         }
     };
+    let (wf, hf) = (w as f32, h as f32);
     for [x, y] in frame_points_at(c, t) {
         let (x0, y0) = (floor(x), floor(y));
         let (fx, fy) = (x - x0, y - y0);
-        add(x0, y0, (1.0 - fx) * (1.0 - fy));
-        add(x0 + 1.0, y0, fx * (1.0 - fy));
-        add(x0, y0 + 1.0, (1.0 - fx) * fy);
-        add(x0 + 1.0, y0 + 1.0, fx * fy);
+        let weights = [
+            (1.0 - fx) * (1.0 - fy),
+            fx * (1.0 - fy),
+            (1.0 - fx) * fy,
+            fx * fy,
+        ];
+        // Inside, the four cells are written without a test each: a zero
+        // weight added changes nothing (the sums start at +0 and never
+        // fall below), so the result is the same, in the same order.
+        if x0 >= 0.0 && y0 >= 0.0 && x0 + 1.0 < wf && y0 + 1.0 < hf {
+            let i = y0 as usize * w + x0 as usize;
+            if let Some(cells) = data.get_mut(i..i + w + 2) {
+                cells[0] += weights[0];
+                cells[1] += weights[1];
+                cells[w] += weights[2];
+                cells[w + 1] += weights[3];
+                continue;
+            }
+        }
+        add(data, x0, y0, weights[0]);
+        add(data, x0 + 1.0, y0, weights[1]);
+        add(data, x0, y0 + 1.0, weights[2]);
+        add(data, x0 + 1.0, y0 + 1.0, weights[3]);
     }
     // Saturate once at the end: the sum of non-negative weights is the same
     // in any order up to rounding, and the clamp makes overlaps exactly 1.
