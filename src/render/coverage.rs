@@ -288,14 +288,7 @@ impl Coverage {
                 *a = 0.0;
                 let c = match rule {
                     FillRule::Winding => sum.abs().min(1.0),
-                    FillRule::EvenOdd => {
-                        let m = sum.abs() % 2.0;
-                        if m > 1.0 {
-                            2.0 - m
-                        } else {
-                            m
-                        }
-                    }
+                    FillRule::EvenOdd => even_odd(sum),
                 };
                 if c > EPSILON {
                     f(start + x, c);
@@ -303,6 +296,24 @@ impl Coverage {
             }
         }
         self.rows = (self.h, 0);
+    }
+}
+
+/// The even-odd coverage of a winding sum: its distance to the nearest
+/// even number, at most 1. The remainder by 2 is taken without `%`, which
+/// is a software routine on `f32` (a tenth of the time of a morph of line
+/// art went there): below 2 it is the sum itself, and above,
+/// `s − 2·⌊s/2⌋` is exact (the halving and the doubling are, and the
+/// difference of two floats within a factor of two of each other is), so
+/// the result is the same for every sum.
+#[inline]
+fn even_odd(sum: f32) -> f32 {
+    let s = sum.abs();
+    let m = if s < 2.0 { s } else { s - 2.0 * floor(0.5 * s) };
+    if m > 1.0 {
+        2.0 - m
+    } else {
+        m
     }
 }
 
@@ -481,6 +492,30 @@ fn add_stroke(paths: &[SubPath], stroke: &tiny_skia::Stroke, cov: &mut Coverage)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn even_odd_coverage_is_the_remainder_by_two_folded() {
+        let reference = |sum: f32| {
+            let m = sum.abs() % 2.0;
+            if m > 1.0 {
+                2.0 - m
+            } else {
+                m
+            }
+        };
+        let mut sums = vec![0.0f32, -0.0, 1.0, 2.0, 3.0, 4.0, 1e7, 3e7, f32::MAX];
+        let mut v = -9.0f32;
+        while v < 9.0 {
+            sums.extend([v, v + 1e-6, v - 1e-6, v * 1e5 + 0.25]);
+            v += 0.013;
+        }
+        for s in sums {
+            assert_eq!(even_odd(s).to_bits(), reference(s).to_bits(), "{s}");
+        }
+        assert!(even_odd(f32::NAN).is_nan() && even_odd(f32::INFINITY).is_nan());
+        assert_eq!(even_odd(2.5), 0.5);
+        assert_eq!(even_odd(-3.25), 0.75);
+    }
 
     /// A drawing of one layer on white paper.
     fn drawing(width: u32, height: u32, items: Vec<Item>) -> Drawing {
