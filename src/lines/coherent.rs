@@ -554,12 +554,11 @@ fn coarse_lines(work: &GrayF, params: &LineParams) -> Vec<(usize, usize, f32)> {
 /// line into many short curves that wobble with them. Smoothed, each step
 /// is spread over three points: the root-mean-square offset from the edge
 /// falls by three quarters on a slope of 1/3, by about 45 % on 1/4 and
-/// 1/5, and by 20 to 30 % on 1/2 and on a shallow 1/10 (whose steps are far
-/// apart). The fit then
-/// follows the edge with fewer, smoother curves (a fifth less path data
-/// for a morph), and a curve of radius `R` moves inwards by only about
-/// `1 / (4R)` pixels where it runs along the pixel grid, `1 / (2R)` where
-/// it runs diagonally. Cost: O(points).
+/// 1/5, and by 20 to 30 % on 1/2 and on a shallow 1/10 (whose steps are
+/// far apart). The fit then follows the edge with fewer, smoother curves
+/// (a fifth less path data for a morph), and a curve of radius `R` moves
+/// inwards by only about `1 / (4R)` pixels where it runs along the pixel
+/// grid, `1 / (2R)` where it runs diagonally. Cost: O(points).
 pub fn destaircased(points: &[Point], closed: bool) -> Vec<Point> {
     let n = points.len();
     if n < 3 {

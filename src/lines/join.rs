@@ -281,6 +281,17 @@ mod tests {
         (y0..=y1).map(|y| (x, y)).collect()
     }
 
+    /// The 40 pixels of the square ring (0, 0)–(10, 10), from (0, 5) up,
+    /// round, and back down to (0, 6).
+    fn square_ring() -> Vec<Pixel> {
+        let mut ring: Vec<Pixel> = (0..=5).rev().map(|y| (0, y)).collect();
+        ring.extend(row(0, 1, 10));
+        ring.extend(column(10, 1, 10));
+        ring.extend(row(10, 9, 0));
+        ring.extend((6..=9).rev().map(|y| (0, y)));
+        ring
+    }
+
     fn adjacent(c: &Chain) -> bool {
         c.points.windows(2).all(|w| chebyshev(w[0], w[1]) == 1)
             && (!c.closed || chebyshev(c.points[0], *c.points.last().unwrap()) == 1)
@@ -344,11 +355,7 @@ mod tests {
         // The square ring from (0, 5) round to (0, 6), cut in the middle of
         // its right and left sides (where spurs were dropped): joined, one
         // closed chain.
-        let mut ring: Vec<Pixel> = (0..=5).rev().map(|y| (0, y)).collect();
-        ring.extend(row(0, 1, 10));
-        ring.extend(column(10, 1, 10));
-        ring.extend(row(10, 9, 0));
-        ring.extend((6..=9).rev().map(|y| (0, y)));
+        let ring = square_ring();
         assert_eq!(ring.len(), 40);
         let (top, bottom) = ring.split_at(21);
         let joined = join_through(vec![chain(top.to_vec()), chain(bottom.to_vec())], |_| false);
@@ -387,11 +394,7 @@ mod tests {
     fn a_loop_hanging_from_a_junction_closes_on_itself() {
         // The square ring from (0, 5) round to (0, 6), as one open chain
         // whose two ends meet where a spur left.
-        let mut ring: Vec<Pixel> = (0..=5).rev().map(|y| (0, y)).collect();
-        ring.extend(row(0, 1, 10));
-        ring.extend(column(10, 1, 10));
-        ring.extend(row(10, 9, 0));
-        ring.extend((6..=9).rev().map(|y| (0, y)));
+        let ring = square_ring();
         let out = join_through(vec![chain(ring.clone())], |_| false);
         assert_eq!(out.len(), 1);
         assert!(out[0].closed && adjacent(&out[0]));

@@ -818,9 +818,9 @@ mod tests {
         assert_eq!((f[0].hole, f[0].area), (false, 25));
     }
 
-    #[test]
-    fn min_area_drops_speckles_and_fills_small_holes() {
-        let b = bitmap(&[
+    /// Two speckles, a ring with a 2-pixel hole and a ring round an island.
+    fn holes_and_speckles() -> Bitmap {
+        bitmap(&[
             "#.........",
             "...####...",
             "...#..#...",
@@ -831,7 +831,12 @@ mod tests {
             "..#.#.#...",
             "..#...#...",
             "..#####...",
-        ]);
+        ])
+    }
+
+    #[test]
+    fn min_area_drops_speckles_and_fills_small_holes() {
+        let b = holes_and_speckles();
         let all = check(&b, 0);
         assert_eq!(all.len(), 7);
         // min_area 2: the corner speckles go, and so does the island, whose
@@ -857,37 +862,15 @@ mod tests {
 
     #[test]
     fn filling_small_holes_keeps_speckles_and_open_paper() {
-        let b = bitmap(&[
-            "#.........",
-            "...####...",
-            "...#..#...",
-            "...####...",
-            "..........",
-            "..#####...",
-            "..#...#...",
-            "..#.#.#...",
-            "..#...#...",
-            "..#####...",
-        ]);
+        let b = holes_and_speckles();
         // Below 3: the 2-pixel hole is filled; the 8-pixel hole (the
-        // island is ink and stays), the speckle and the paper reaching the
-        // border stay.
+        // island is ink and stays), the speckles and the paper reaching
+        // the border stay.
         let f = fill_small_holes(&b, 3);
-        assert_eq!(
-            f,
-            bitmap(&[
-                "#.........",
-                "...####...",
-                "...####...",
-                "...####...",
-                "..........",
-                "..#####...",
-                "..#...#...",
-                "..#.#.#...",
-                "..#...#...",
-                "..#####...",
-            ])
-        );
+        let mut want = b.clone();
+        want.set(4, 2, true);
+        want.set(5, 2, true);
+        assert_eq!(f, want);
         assert_eq!(fill_small_holes(&f, 3), f);
         // Below 9: the ring around the island is filled too.
         let g = fill_small_holes(&b, 9);
