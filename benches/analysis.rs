@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("analysis-1024");
     group.sample_size(10);
     group.bench_function("whole analysis (layout given)", |b| {
-        b.iter(|| analyze(black_box(&y), &layout, &opts))
+        b.iter(|| analyze(black_box(&y), None, &layout, &opts))
     });
     group.bench_function("face detection", |b| b.iter(|| detect_face(black_box(&y))));
     group.bench_function("luma", |b| b.iter(|| luma(black_box(&rgb))));

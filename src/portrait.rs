@@ -45,6 +45,8 @@ use crate::style::{BaseMode, Dots, Style};
 #[derive(Clone, Debug)]
 pub struct Portrait {
     luma: GrayImage,
+    /// The photo's redness, when its colour is known.
+    red: Option<GrayImage>,
     layout: Layout,
     art: bool,
 }
@@ -58,7 +60,18 @@ impl Portrait {
         let (w, h) = luma.dimensions();
         let face =
             crate::face::detect_face(&luma).unwrap_or_else(|| crate::face::centred_box(w, h));
-        Portrait::with_face(luma, face)
+        Portrait::with_face(luma, face).with_colour(rgb)
+    }
+
+    /// The same portrait knowing the photo's colour (`rgb`, the size of its
+    /// luma; another size is ignored): the line layer then draws the lips'
+    /// outline, a change of hue that luma all but loses (see
+    /// [`crate::lines::lips`]). Cost: one pass over the photo.
+    pub fn with_colour(mut self, rgb: &image::RgbImage) -> Portrait {
+        if !self.art && rgb.dimensions() == self.luma.dimensions() {
+            self.red = Some(crate::raster::luma::redness(rgb));
+        }
+        self
     }
 
     /// A photo's luma with its face box given (photo pixels); the windows
@@ -70,6 +83,7 @@ impl Portrait {
         let layout = crate::face::refine_eyes(&crate::face::layout_from_face(face, w, h), &luma);
         Portrait {
             luma,
+            red: None,
             layout,
             art: false,
         }
@@ -82,6 +96,7 @@ impl Portrait {
         layout.check(w, h).map_err(crate::Error::Regions)?;
         Ok(Portrait {
             luma,
+            red: None,
             layout,
             art: false,
         })
@@ -95,6 +110,7 @@ impl Portrait {
         Portrait {
             layout: crate::face::layout_from_face(face.expanded(0.0, w, h), w, h),
             luma,
+            red: None,
             art: true,
         }
     }
@@ -127,7 +143,7 @@ impl Portrait {
             return line_art_scene(&self.luma, style);
         }
         let opts = AnalysisOptions::default().for_style(style);
-        let analysis = analyze(&self.luma, &self.layout, &opts);
+        let analysis = analyze(&self.luma, self.red.as_ref(), &self.layout, &opts);
         let lod = style_lod(self.layout.face.w as f32, style);
         let rec = styled_record(&analysis, &lod, style);
         portrait_scene(&analysis, &rec, &lod, style)
@@ -290,10 +306,17 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
     }
 }
 
-/// Runs the whole analysis. Cost: O(photo pixels) for the two-tone image,
+/// Runs the whole analysis of a photo's luma, and of its redness `red` (see
+/// [`crate::raster::luma::redness`]) when it has colour: the line layer
+/// reads the lips' outline from it. Cost: O(photo pixels) for the two-tone image,
 /// the line layer and their distance transforms, plus O(enlarged window
 /// pixels) per window.
-pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Analysis {
+pub fn analyze(
+    luma: &GrayImage,
+    red: Option<&GrayImage>,
+    layout: &Layout,
+    opts: &AnalysisOptions,
+) -> Analysis {
     // A layout that does not fit the photo would read outside it.
     let (w, h) = luma.dimensions();
     let clipped;
@@ -315,7 +338,7 @@ pub fn analyze(luma: &GrayImage, layout: &Layout, opts: &AnalysisOptions) -> Ana
         || {
             opts.lines
                 .as_ref()
-                .map(|p| line_layer(luma, layout.face, &eye_rects(layout), p))
+                .map(|p| line_layer(luma, red, layout.face, &eye_rects(layout), p))
         },
         || {
             rayon::join(
@@ -806,6 +829,7 @@ pub fn line_params(style: &Style) -> LineParams {
         tau_low: l.tau_low.max(l.tau),
         passes: l.passes as usize,
         nose_rho: l.nose_rho,
+        lip_contrast: l.lip_contrast,
         ..LineParams::default()
     }
 }
@@ -871,7 +895,7 @@ mod tests {
         let e = Portrait::with_layout(luma.clone(), l.clone()).expect_err("refused");
         assert!(e.to_string().contains("not inside"), "{e}");
         // The analysis itself clips rather than reading outside.
-        let a = analyze(&luma, &l, &AnalysisOptions::default());
+        let a = analyze(&luma, None, &l, &AnalysisOptions::default());
         assert_eq!(a.two_tone.width(), 120);
         let fits = l.clipped(120, 100);
         assert!(Portrait::with_layout(luma, fits).is_ok());
@@ -893,7 +917,7 @@ mod tests {
             freckles: false,
             ..AnalysisOptions::default()
         };
-        let a = analyze(&luma, &l, &opts);
+        let a = analyze(&luma, None, &l, &opts);
         assert_eq!(a.flrec.scale, window_enlargement(&l, 8.0));
     }
 }

@@ -241,8 +241,14 @@ proptest! {
         portrait_svg(&luma, &style);
         let size = luma.dimensions();
         let layout = centred_layout(size.0, size.1);
+        // Its colour, any redness at all: R the luma, G scrambled from it.
+        let rgb = image::RgbImage::from_fn(size.0, size.1, |x, y| {
+            let l = luma.get_pixel(x, y).0[0];
+            image::Rgb([l, l.rotate_left(3), l])
+        });
         let raster = Portrait::with_layout(luma, layout)
             .expect("a centred layout fits the photo")
+            .with_colour(&rgb)
             .raster(&style)
             .expect("a photo of at most 64×64 has a canvas");
         prop_assert_eq!(raster.dimensions(), size);

@@ -23,8 +23,7 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// line layer's pinholes were filled, its tracks joined through junctions
-/// and their staircase smoothed), from which the bounds are
+/// line layer first read the lips by their redness), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -38,46 +37,46 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.670,
-        groups: [0.719, 0.650, 0.600, 0.769, 0.611],
+        features: 0.695,
+        groups: [0.719, 0.650, 0.725, 0.769, 0.611],
         specks: 1,
-        ink: 0.201,
+        ink: 0.208,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.730,
-        groups: [0.969, 0.650, 0.750, 0.615, 0.667],
+        features: 0.766,
+        groups: [0.969, 0.650, 0.875, 0.615, 0.722],
         // The freckles, drawn as dots, are most of these.
-        specks: 30,
-        ink: 0.095,
+        specks: 28,
+        ink: 0.099,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.720,
-        groups: [0.938, 0.700, 0.675, 0.538, 0.750],
-        specks: 9,
-        ink: 0.190,
+        features: 0.755,
+        groups: [0.938, 0.700, 0.725, 0.692, 0.722],
+        specks: 7,
+        ink: 0.194,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.687,
-        groups: [0.906, 0.700, 0.725, 0.769, 0.333],
+        features: 0.707,
+        groups: [0.906, 0.700, 0.825, 0.769, 0.333],
         specks: 5,
-        ink: 0.103,
+        ink: 0.106,
     },
     Today {
         photo: "woman_sad.png",
         features: 0.773,
         groups: [0.938, 0.650, 0.925, 0.769, 0.583],
         specks: 3,
-        ink: 0.104,
+        ink: 0.106,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.643,
-        groups: [0.750, 0.850, 0.500, 0.615, 0.500],
-        specks: 8,
-        ink: 0.123,
+        features: 0.668,
+        groups: [0.750, 0.850, 0.625, 0.615, 0.500],
+        specks: 9,
+        ink: 0.132,
     },
 ];
 

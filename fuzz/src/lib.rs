@@ -105,7 +105,7 @@ pub fn portrait_svg(gray: &image::GrayImage, style: &Style) -> String {
         h: (h / 2).max(1),
     };
     let layout = layout_from_face(face, w, h);
-    let analysis = analyze(gray, &layout, &AnalysisOptions::default());
+    let analysis = analyze(gray, None, &layout, &AnalysisOptions::default());
     let lod = style_lod(face.w as f32, style);
     let (_rec, drawing) = portrait_drawing(&analysis, &lod, style);
     let svg = to_svg(&drawing, View::whole(w, h));

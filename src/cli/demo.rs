@@ -89,7 +89,7 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
             })?;
             let opts = AnalysisOptions::default().for_style(&style);
             if analysed.as_ref().is_none_or(|(o, _)| *o != opts) {
-                let analysis = analyze(&photo.luma, &photo.layout, &opts);
+                let analysis = analyze(&photo.luma, photo.red().as_ref(), &photo.layout, &opts);
                 analysed = Some((opts, analysis));
             }
             let Some((_, analysis)) = &analysed else {

@@ -336,6 +336,12 @@ pub struct LoadedPhoto {
 }
 
 impl LoadedPhoto {
+    /// The photo's redness, which the line layer reads the lips by; `None`
+    /// for line art.
+    pub fn red(&self) -> Option<GrayImage> {
+        (!self.art).then(|| linemorph::raster::luma::redness(&self.rgb))
+    }
+
     /// The library's portrait of this photo (or line art), read from
     /// `path`.
     pub fn into_portrait(self, path: &Path) -> Result<linemorph::Portrait, CliError> {
@@ -343,6 +349,7 @@ impl LoadedPhoto {
             Ok(linemorph::Portrait::line_art(self.luma, self.layout.face))
         } else {
             linemorph::Portrait::with_layout(self.luma, self.layout)
+                .map(|p| p.with_colour(&self.rgb))
                 .map_err(|e| CliError::io(path, e.to_string()))
         }
     }

@@ -266,7 +266,7 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
         };
         return write_atomic(&a.output, &bytes);
     }
-    let analysis = analyze(&photo.luma, &photo.layout, &opts);
+    let analysis = analyze(&photo.luma, photo.red().as_ref(), &photo.layout, &opts);
     let rec = styled_record(&analysis, &lod, &style);
     let scene = portrait_scene(&analysis, &rec, &lod, &style);
     let bytes = match &paper {

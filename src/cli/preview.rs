@@ -53,7 +53,7 @@ pub fn run(a: PreviewArgs) -> Result<(), CliError> {
         zoom,
     };
     let opts = AnalysisOptions::default().for_style(&style);
-    let analysis = analyze(&photo.luma, &photo.layout, &opts);
+    let analysis = analyze(&photo.luma, photo.red().as_ref(), &photo.layout, &opts);
     let mut lod = style_lod(photo.layout.face.w as f32, &style);
     lod.zoom = zoom.max(1.0);
     let (_, drawing) = portrait_drawing(&analysis, &lod, &style);

@@ -16,7 +16,7 @@
 //! σc, are found by a second FDoG at half the size; its lines are added on
 //! the face where the fine scale has nothing near. The nose, whose wings
 //! and nostrils are soft shading edges, is filtered with a lower contrast
-//! floor ([`LineParams::nose_rho`] in [`nose_zone`]). Pinholes in the ink
+//! floor ([`LineParams::nose_rho`] in [`super::zones::nose_zone`]). Pinholes in the ink
 //! are filled ([`HOLE_SIDE`]), and it is split into
 //! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
 //! lash lines, dark hair) and thin lines, which are thinned and tracked;
@@ -29,9 +29,11 @@ use image::GrayImage;
 
 use super::bezier::Point;
 use super::join::join_through;
+use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
 use super::track::{chain_length, track};
-use crate::face::{Rect, EYE_SPACING};
+use super::zones::{mouth_zone, nose_zone};
+use crate::face::Rect;
 use crate::raster::dt::feature_transform;
 use crate::raster::flow::{
     fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, Fdog, FdogParams,
@@ -64,11 +66,15 @@ pub struct LineParams {
     pub background_contrast: f32,
     /// Whether soft contours are sought at half size on the face.
     pub coarse: bool,
-    /// ρ on the nose ([`nose_zone`]): its wings and nostrils are soft
+    /// ρ on the nose ([`super::zones::nose_zone`]): its wings and nostrils are soft
     /// shading edges, drawn only with a lower contrast floor (a ρ nearer to
     /// one) than the rest of the face. Equal to `fdog.rho`, the nose is
     /// filtered as the rest.
     pub nose_rho: f32,
+    /// Grey levels the lips are darkened by at their reddest, where the
+    /// photo's redness is given ([`super::lips::lip_toned`] in
+    /// [`super::zones::mouth_zone`]); 0 reads luma alone.
+    pub lip_contrast: f32,
 }
 
 /// How much the face box is grown on each side (as a fraction of its size)
@@ -101,6 +107,7 @@ impl Default for LineParams {
             background_contrast: 3.0,
             coarse: true,
             nose_rho: 0.998,
+            lip_contrast: 48.0,
         }
     }
 }
@@ -141,12 +148,28 @@ pub struct LineLayer {
 
 /// The line layer of a photo's luma for the face box `face` and the eye
 /// windows `eyes` (photo pixels; the pupil found in each is drawn as a
-/// solid dot). Cost at a working size of `n` pixels: the ETF and FDoG (about
+/// solid dot). With the photo's redness `red` (see
+/// [`crate::raster::luma::redness`]), the lips are read darker by it
+/// ([`LineParams::lip_contrast`]). Cost at a working size of `n` pixels: the ETF and FDoG (about
 /// 100 multiply-adds and 30 bilinear samples per pixel, in parallel over
 /// rows) and a quarter of that again for the coarse scale, three exact
 /// distance transforms, thinning and tracking, all O(n).
-pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LineParams) -> LineLayer {
+pub fn line_layer(
+    luma: &GrayImage,
+    red: Option<&GrayImage>,
+    face: Rect,
+    eyes: &[Rect],
+    params: &LineParams,
+) -> LineLayer {
     let face_width = face.w as f32;
+    let toned;
+    let luma = match (red, mouth_zone(face, eyes)) {
+        (Some(red), Some(zone)) if params.lip_contrast > 0.0 => {
+            toned = lip_toned(luma, red, &zone, params.lip_contrast, face_width);
+            &toned
+        }
+        _ => luma,
+    };
     let (w, h) = luma.dimensions();
     if w == 0 || h == 0 {
         return LineLayer {
@@ -205,7 +228,7 @@ pub fn line_layer(luma: &GrayImage, face: Rect, eyes: &[Rect], params: &LinePara
         .then(|| nose_zone(face, eyes))
         .flatten()
         .map(|zone| {
-            zone.rho_map(
+            zone.map(
                 params.fdog.rho,
                 params.nose_rho,
                 unit,
@@ -366,74 +389,6 @@ fn face_region(face: Rect, unit: f32, w: usize, h: usize) -> impl Fn(usize, usiz
     move |x: usize, y: usize| {
         let (dx, dy) = ((x as f32 + 0.5 - cx) / rx, (y as f32 + 0.5 - cy) / ry);
         x < w && y < h && dx * dx + dy * dy <= 1.0
-    }
-}
-
-/// Where the nose is (photo pixels), with `d` the eyes' distance the face
-/// box assumes ([`EYE_SPACING`] of its width): below the midpoint of the
-/// two eye windows' centres, from 0.3 to 0.7 `d` (to the nostrils;
-/// further down the upper lip's shading would be drawn as a moustache), and
-/// 0.32 `d` to each side (the wings span about 0.55 `d` on an adult face).
-/// Placed by the eyes, which are found in the photo, so that a tilted or
-/// upturned face keeps the zone on its nose; sized by the face box, which
-/// is steadier than the eyes' own distance (an eye window drawn to a brow
-/// or a lash shadow moves by up to 8 % of the face, and so would shrink
-/// the zone off the nose; the midpoint moves half as far). `None` unless
-/// there are two eyes and a face box.
-pub fn nose_zone(face: Rect, eyes: &[Rect]) -> Option<NoseZone> {
-    let [a, b] = eyes else {
-        return None;
-    };
-    let d = EYE_SPACING * face.w as f32;
-    if d < 1.0 {
-        return None;
-    }
-    let centre = |r: &Rect| [r.x as f32 + r.w as f32 / 2.0, r.y as f32 + r.h as f32 / 2.0];
-    let (a, b) = (centre(a), centre(b));
-    let (cx, cy) = ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0);
-    Some(NoseZone {
-        x0: cx - 0.32 * d,
-        x1: cx + 0.32 * d,
-        y0: cy + 0.3 * d,
-        y1: cy + 0.7 * d,
-        feather: 0.08 * d,
-    })
-}
-
-/// A rectangle of the photo with a soft edge, photo pixels.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NoseZone {
-    /// Left edge.
-    pub x0: f32,
-    /// Top edge.
-    pub y0: f32,
-    /// Right edge.
-    pub x1: f32,
-    /// Bottom edge.
-    pub y1: f32,
-    /// How far outside the rectangle its weight falls from 1 to 0.
-    pub feather: f32,
-}
-
-impl NoseZone {
-    /// The zone's weight at a photo point: 1 inside, falling linearly to 0
-    /// at `feather` outside (by the larger of the distances on the axes).
-    pub fn weight(&self, x: f32, y: f32) -> f32 {
-        let out = (self.x0 - x)
-            .max(x - self.x1)
-            .max(self.y0 - y)
-            .max(y - self.y1);
-        (1.0 - out.max(0.0) / self.feather.max(1e-3)).clamp(0.0, 1.0)
-    }
-
-    /// ρ per working pixel (`unit` photo pixels each, `w × h` of them):
-    /// `nose` in the zone, `base` outside, blended across the soft edge.
-    /// Cost: O(w·h).
-    fn rho_map(&self, base: f32, nose: f32, unit: f32, w: usize, h: usize) -> GrayF {
-        GrayF::from_fn(w, h, |x, y| {
-            let m = self.weight((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
-            base + m * (nose - base)
-        })
     }
 }
 
@@ -629,6 +584,7 @@ pub fn split_ink(ink: &Bitmap, radius: f32) -> (Bitmap, Bitmap) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::zones::{test_eye, TEST_FACE};
     use super::*;
 
     #[test]
@@ -649,7 +605,7 @@ mod tests {
             w: MIN_FACE as u32,
             h: 100,
         };
-        let layer = line_layer(&img, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &LineParams::default());
         assert_eq!(layer.unit, 1.0);
         let ring: Vec<&InkLine> = layer
             .lines
@@ -698,55 +654,52 @@ mod tests {
                 .iter()
                 .all(|p| (p[0] - 100.0).hypot(p[1] - 104.0) < 9.0)
         };
-        let with = line_layer(&img, face, &[eye], &LineParams::default());
+        let with = line_layer(&img, None, face, &[eye], &LineParams::default());
         assert!(with.solids.iter().any(in_disc), "{:?}", with.solids);
         // Without the eye window it is thinned like any small piece.
-        let without = line_layer(&img, face, &[], &LineParams::default());
+        let without = line_layer(&img, None, face, &[], &LineParams::default());
         assert!(!without.solids.iter().any(in_disc));
         // A window whose middle is elsewhere keeps nothing either.
         let aside = Rect { x: 0, ..eye };
-        let far = line_layer(&img, face, &[aside], &LineParams::default());
+        let far = line_layer(&img, None, face, &[aside], &LineParams::default());
         assert!(!far.solids.iter().any(in_disc));
     }
 
     #[test]
-    fn the_nose_zone_lies_below_and_between_the_eyes() {
-        let eye = |cx: u32, cy: u32| Rect {
-            x: cx - 40,
-            y: cy - 30,
-            w: 80,
-            h: 60,
+    fn lips_of_the_skins_lightness_are_outlined_by_their_redness() {
+        // A photo of one grey level: the lips (an ellipse 50 × 16 px in
+        // half-axes, centred at (160, 225)) differ from the skin only in
+        // hue, as they often nearly do.
+        let luma = GrayImage::from_pixel(320, 320, image::Luma([170]));
+        let red = GrayImage::from_fn(320, 320, |x, y| {
+            let (dx, dy) = ((x as f32 - 160.0) / 50.0, (y as f32 - 225.0) / 16.0);
+            image::Luma([if dx * dx + dy * dy <= 1.0 { 175 } else { 140 }])
+        });
+        let face = TEST_FACE;
+        let eyes = [test_eye(215, 110), test_eye(105, 110)];
+        let params = LineParams::default();
+        assert!(line_layer(&luma, None, face, &eyes, &params)
+            .lines
+            .is_empty());
+        let off = LineParams {
+            lip_contrast: 0.0,
+            ..params
         };
-        // A face box 250 wide: the eyes 110 px apart, as it assumes them.
-        let face = Rect {
-            x: 35,
-            y: 20,
-            w: 250,
-            h: 250,
-        };
-        let z = nose_zone(face, &[eye(215, 110), eye(105, 110)]).unwrap();
-        assert_eq!((z.x0, z.x1, z.y0, z.y1), (124.8, 195.2, 143.0, 187.0));
-        assert_eq!(z.weight(160.0, 170.0), 1.0);
-        assert_eq!(z.weight(124.8, 143.0), 1.0);
-        // A feather of 8.8 px: half-way at 4.4 px out, nothing beyond.
-        assert!((z.weight(160.0, 191.4) - 0.5).abs() < 1e-4);
-        assert_eq!(z.weight(160.0, 196.0), 0.0);
-        assert_eq!(z.weight(160.0, 110.0), 0.0);
-        assert_eq!(z.weight(60.0, 170.0), 0.0);
-        // A tilted pair: the zone follows the midpoint.
-        let t = nose_zone(face, &[eye(215, 130), eye(105, 90)]).unwrap();
-        assert!(((t.x0 + t.x1) / 2.0 - 160.0).abs() < 1e-4);
-        assert!((t.y0 - (110.0 + 0.3 * 110.0)).abs() < 1e-4);
-        // An eye window drawn off its eye moves the zone half as far and
-        // leaves its size.
-        let off = nose_zone(face, &[eye(195, 110), eye(105, 110)]).unwrap();
-        assert!(((off.x0 + off.x1) / 2.0 - 150.0).abs() < 1e-4);
-        assert!((off.x1 - off.x0 - (z.x1 - z.x0)).abs() < 1e-4);
-        // Without two eyes, or without a face, there is no zone.
-        assert_eq!(nose_zone(face, &[eye(110, 110)]), None);
-        assert_eq!(nose_zone(face, &[]), None);
-        let none = Rect { w: 0, ..face };
-        assert_eq!(nose_zone(none, &[eye(215, 110), eye(105, 110)]), None);
+        assert!(line_layer(&luma, Some(&red), face, &eyes, &off)
+            .lines
+            .is_empty());
+        // Read with its redness, the outline is drawn, near the lips' edge
+        // all round: below, above and at both corners.
+        let layer = line_layer(&luma, Some(&red), face, &eyes, &params);
+        let points: Vec<Point> = layer.lines.iter().flat_map(|l| l.points.clone()).collect();
+        assert!(!points.is_empty());
+        for p in &points {
+            let r = ((p[0] - 160.0) / 50.0).hypot((p[1] - 225.0) / 16.0);
+            assert!((0.6..1.2).contains(&r), "{p:?} at {r}");
+        }
+        let near = |x: f32, y: f32| points.iter().any(|p| (p[0] - x).hypot(p[1] - y) < 5.0);
+        assert!(near(160.0, 211.0) && near(160.0, 239.0), "{points:?}");
+        assert!(near(112.0, 225.0) && near(208.0, 225.0), "{points:?}");
     }
 
     #[test]
@@ -791,7 +744,7 @@ mod tests {
                 .filter(|p| (p[0] - cx).abs() < 4.0 && (145.0..190.0).contains(&p[1]))
                 .count()
         };
-        let nose = line_layer(&img, face, &eyes, &LineParams::default());
+        let nose = line_layer(&img, None, face, &eyes, &LineParams::default());
         assert!(drawn_at(&nose, 160.0) >= 30, "{:?}", nose.lines);
         assert_eq!(drawn_at(&nose, 90.0), 0);
         // With the nose filtered as the rest of the face, neither is drawn.
@@ -799,7 +752,7 @@ mod tests {
             nose_rho: LineParams::default().fdog.rho,
             ..LineParams::default()
         };
-        let flat = line_layer(&img, face, &eyes, &plain);
+        let flat = line_layer(&img, None, face, &eyes, &plain);
         assert_eq!(drawn_at(&flat, 160.0), 0);
         assert_eq!(drawn_at(&flat, 90.0), 0);
     }
@@ -819,7 +772,7 @@ mod tests {
             w: 75,
             h: 75,
         };
-        let layer = line_layer(&img, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &LineParams::default());
         assert!((layer.unit - 0.5).abs() < 1e-3, "unit {}", layer.unit);
         let on = |r: f32| {
             layer.lines.iter().any(|l| {
@@ -843,7 +796,7 @@ mod tests {
             w: 640,
             h: 200,
         };
-        let layer = line_layer(&img, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &LineParams::default());
         assert!((layer.unit - 2.0).abs() < 1e-3);
         assert!(!layer.lines.is_empty());
         for l in &layer.lines {

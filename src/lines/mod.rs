@@ -5,7 +5,9 @@ pub mod coherent;
 pub mod fit;
 pub mod flrec;
 pub mod join;
+pub mod lips;
 pub mod outline;
 pub mod track;
+pub mod zones;
 
 pub use flrec::{Dot, FeatureLine, FlRec, LevelOfDetail, RecordWindow};

@@ -1,4 +1,5 @@
-//! RGB to luma with the ITU-R BT.601 weights.
+//! RGB to luma with the ITU-R BT.601 weights, and the red–green
+//! difference that luma leaves out.
 
 use image::{GrayImage, RgbImage};
 
@@ -26,6 +27,18 @@ pub fn luma_of(r: u8, g: u8, b: u8) -> u8 {
     ((r as u32 * WR + g as u32 * WG + b as u32 * WB + (1 << 13)) >> 14) as u8
 }
 
+/// The photo's redness, `128 + R − G` clamped to 0..=255: where a face is
+/// redder than its skin (its lips) though not darker, which luma cannot
+/// tell. 128 on every grey pixel. Cost: one pass.
+pub fn redness(rgb: &RgbImage) -> GrayImage {
+    let raw = rgb
+        .as_raw()
+        .chunks_exact(3)
+        .map(|p| (128 + p[0] as i32 - p[1] as i32).clamp(0, 255) as u8)
+        .collect();
+    GrayImage::from_raw(rgb.width(), rgb.height(), raw).expect("one byte per RGB pixel")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -36,5 +49,12 @@ mod tests {
             RgbImage::from_raw(4, 1, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255]).unwrap();
         let y = luma(&rgb);
         assert_eq!(y.as_raw(), &vec![76, 150, 29, 255]);
+    }
+
+    #[test]
+    fn redness_is_red_less_green_about_the_middle() {
+        let rgb = RgbImage::from_raw(4, 1, vec![255, 0, 0, 0, 255, 0, 90, 90, 90, 200, 150, 120])
+            .unwrap();
+        assert_eq!(redness(&rgb).as_raw(), &vec![255, 0, 128, 178]);
     }
 }

@@ -285,6 +285,11 @@ pub struct Lines {
     /// its soft wings and nostrils; equal to `rho`, the nose is filtered as
     /// the rest of the face. Default 0.998.
     pub nose_rho: f32,
+    /// How much darker the lips are drawn from by their redness, grey
+    /// levels at their reddest, 0..=255: their outline, a change of hue
+    /// more than of lightness, then becomes a line. 0 reads luma alone.
+    /// Default 48.
+    pub lip_contrast: f32,
     /// τ, the threshold that starts a line (smaller: fewer lines), 0.01..=1.
     /// Default 0.5.
     pub tau: f32,
@@ -473,6 +478,7 @@ impl Default for Style {
                 sigma_m: 3.0,
                 rho: 0.99,
                 nose_rho: 0.998,
+                lip_contrast: 48.0,
                 tau: 0.5,
                 tau_low: 0.85,
                 passes: 2,
@@ -728,6 +734,7 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."sigma_m", 0.5..=20.0 "px", lines.sigma_m),
     spec!(num "lines"."rho", 0.5..=1.0 "", lines.rho),
     spec!(num "lines"."nose_rho", 0.5..=1.0 "", lines.nose_rho),
+    spec!(num "lines"."lip_contrast", 0.0..=255.0 "", lines.lip_contrast),
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
     spec!(num "lines"."tau_low", 0.01..=1.0 "", lines.tau_low),
     spec!(int "lines"."passes", 1..=4, "", u32, lines.passes),
