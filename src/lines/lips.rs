@@ -19,12 +19,12 @@ use crate::raster::GrayF;
 /// The redness (R − G, grey levels) that counts as a clear difference of
 /// hue: a zone whose redness spread is smaller is grey or nearly so, and
 /// its noise is not toned up into lines.
-const MIN_SPREAD: f32 = 4.0;
+pub const MIN_SPREAD: f32 = 4.0;
 
 /// The part of the way from the skin's redness to the lips' below which a
 /// pixel is read as skin: the skin varies too (a flush, a shadow's tint),
 /// and toned it would draw its blotches and weaken the nostrils' edge.
-const KNEE: f32 = 0.3;
+pub const KNEE: f32 = 0.3;
 
 /// The blur of the redness, as a fraction of the face width (1.5 px on a
 /// 250-px face): colour is stored at half resolution or less in JPEG and
