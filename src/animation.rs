@@ -27,12 +27,12 @@ use tiny_skia::Pixmap;
 
 use crate::face::{is_aligned, Similarity};
 use crate::morph::{
-    correspondences, frame_bilevel_into, frame_grey_into, Correspondences, MorphError,
+    correspondences, frame_bilevel_into, splat_grey, Correspondences, MorphError, GREY_ONE,
 };
 use crate::portrait::{fit_params, Portrait};
 use crate::raster::dt::Metric;
 use crate::raster::luma::luma_of;
-use crate::raster::{round_u8, Bitmap, GrayF};
+use crate::raster::{round_u8, Bitmap};
 use crate::render::coverage::{render_frame, Coverage, LumaCanvas, Surface};
 use crate::render::drawing::Drawing;
 use crate::render::gif::{encode_delta, GifError, GifSink, Repeat, LEVELS};
@@ -372,7 +372,9 @@ impl LevelMap {
 struct Canvas<S> {
     surface: S,
     cov: Coverage,
-    grey: GrayF,
+    /// The coverage of a grey pixel-mode frame ([`splat_grey`]), all zero
+    /// between frames: it is cleared as it is read.
+    grey: Vec<u16>,
     bits: Bitmap,
 }
 
@@ -381,7 +383,7 @@ impl<S: Surface> Canvas<S> {
         Ok(Canvas {
             surface: S::new(w, h).ok_or(AnimationError::Canvas(w, h))?,
             cov: Coverage::new(w as usize, h as usize),
-            grey: GrayF::new(0, 0),
+            grey: Vec::new(),
             bits: Bitmap::new(0, 0),
         })
     }
@@ -658,13 +660,21 @@ impl Animation {
                         }
                     }
                     Shade::Grey => {
-                        frame_grey_into(c, t, &mut canvas.grey);
-                        // The ink saturates: only the grey between is mixed.
-                        let (paper, ink) = (mix(0.0), mix(1.0));
-                        surface.clear(paper);
-                        for (k, &g) in canvas.grey.as_slice().iter().enumerate() {
-                            if g > 0.0 {
-                                surface.set(k, if g >= 1.0 { ink } else { mix(g) });
+                        let n = c.width as usize * c.height as usize;
+                        if canvas.grey.len() != n {
+                            canvas.grey = vec![0; n];
+                        }
+                        splat_grey(c, t, &mut canvas.grey);
+                        // The ink saturates: only the grey between is mixed,
+                        // from a table of its levels.
+                        let one = GREY_ONE as usize;
+                        let shades: Vec<[u8; 3]> =
+                            (0..=one).map(|g| mix(g as f32 / one as f32)).collect();
+                        surface.clear(shades[0]);
+                        for (k, g) in canvas.grey.iter_mut().enumerate() {
+                            if *g > 0 {
+                                surface.set(k, shades[(*g as usize).min(one)]);
+                                *g = 0;
                             }
                         }
                     }
@@ -1069,6 +1079,7 @@ impl Animation {
 mod tests {
     use super::*;
     use crate::lines::fit::fit;
+    use crate::raster::GrayF;
 
     #[test]
     fn level_map_runs_from_paper_to_ink_either_way_round() {

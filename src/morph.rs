@@ -327,56 +327,81 @@ pub fn frame_grey(c: &Correspondences, i: usize, k: usize) -> GrayF {
 }
 
 /// Draws the morph at parameter `t` (as in [`frame_points_at`]) as ink
-/// coverage into `out`, reusing its buffer like [`frame_bilevel_into`].
-/// Weight that falls outside the image is dropped.
-/// Cost: O(|L| + pixels), no allocation when `out` has the right size.
+/// coverage into `out`, reusing its buffer like [`frame_bilevel_into`]:
+/// [`splat_grey`] into a scratch, read out as 0..=1.
+/// Cost: O(|L| + pixels), one scratch of two bytes per pixel.
 pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
     let (w, h) = (c.width as usize, c.height as usize);
     if (out.width(), out.height()) != (w, h) {
         *out = GrayF::new(w, h);
-    } else {
-        out.as_mut_slice().fill(0.0);
     }
-    let data = out.as_mut_slice();
-    let add = |data: &mut [f32], x: f32, y: f32, weight: f32| {
-        // Zero weights are skipped so that a point on a pixel touches no
-        // neighbour (and never a neighbour past the border).
-        if weight > 0.0 && x >= 0.0 && y >= 0.0 && (x as usize) < w && (y as usize) < h {
-            data[y as usize * w + x as usize] += weight;
+    let mut acc = vec![0u16; w * h];
+    splat_grey(c, t, &mut acc);
+    for (v, &a) in out.as_mut_slice().iter_mut().zip(&acc) {
+        *v = (a as f32 / GREY_ONE as f32).min(1.0);
+    }
+}
+
+/// One point's ink in the fixed-point coverage of [`splat_grey`]: a pixel
+/// at or above it is full ink.
+pub const GREY_ONE: u16 = 256;
+
+/// Adds the morph at parameter `t` (as in [`frame_points_at`]) to `acc`,
+/// the coverage of a `width × height` frame in row-major order, in units of
+/// 1/[`GREY_ONE`]: each point's ink is split bilinearly onto its four
+/// surrounding pixels, by weights in 1/16 of a pixel on each axis that sum
+/// to exactly [`GREY_ONE`], so a point on a pixel gives that pixel exactly
+/// one ink and frame 0 is exactly A's indicator. Additions saturate, which
+/// for weights that are never negative is the same in any order. Weight
+/// that falls outside the image is dropped; an `acc` of another size is
+/// left as it is. Two bytes a pixel, half the memory of a float frame,
+/// which is what the scatter's cache misses cost. Cost: O(|L|).
+pub fn splat_grey(c: &Correspondences, t: f32, acc: &mut [u16]) {
+    let (w, h) = (c.width as usize, c.height as usize);
+    if acc.len() != w * h {
+        return;
+    }
+    let add = |acc: &mut [u16], x: isize, y: isize, weight: u16| {
+        if weight > 0 && x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
+            let v = &mut acc[y as usize * w + x as usize];
+            *v = v.saturating_add(weight);
         }
     };
-    let (wf, hf) = (w as f32, h as f32);
     for [x, y] in frame_points_at(c, t) {
+        if !(x.is_finite() && y.is_finite()) || x.abs() > 1e9 || y.abs() > 1e9 {
+            continue;
+        }
         let (x0, y0) = (floor(x), floor(y));
-        let (fx, fy) = (x - x0, y - y0);
+        // Sixteenths of a pixel, rounded (16 = the next pixel): the
+        // fractions are not negative, so adding a half and truncating
+        // rounds as `round` does, without its call into libm.
+        let (fx, fy) = (
+            ((x - x0) * 16.0 + 0.5) as u16,
+            ((y - y0) * 16.0 + 0.5) as u16,
+        );
         let weights = [
-            (1.0 - fx) * (1.0 - fy),
-            fx * (1.0 - fy),
-            (1.0 - fx) * fy,
+            (16 - fx) * (16 - fy),
+            fx * (16 - fy),
+            (16 - fx) * fy,
             fx * fy,
         ];
+        let (x0, y0) = (x0 as isize, y0 as isize);
         // Inside, the four cells are written without a test each: a zero
-        // weight added changes nothing (the sums start at +0 and never
-        // fall below), so the result is the same, in the same order.
-        if x0 >= 0.0 && y0 >= 0.0 && x0 + 1.0 < wf && y0 + 1.0 < hf {
+        // weight added changes nothing.
+        if x0 >= 0 && y0 >= 0 && (x0 as usize) + 1 < w && (y0 as usize) + 1 < h {
             let i = y0 as usize * w + x0 as usize;
-            if let Some(cells) = data.get_mut(i..i + w + 2) {
-                cells[0] += weights[0];
-                cells[1] += weights[1];
-                cells[w] += weights[2];
-                cells[w + 1] += weights[3];
+            if let Some(cells) = acc.get_mut(i..i + w + 2) {
+                cells[0] = cells[0].saturating_add(weights[0]);
+                cells[1] = cells[1].saturating_add(weights[1]);
+                cells[w] = cells[w].saturating_add(weights[2]);
+                cells[w + 1] = cells[w + 1].saturating_add(weights[3]);
                 continue;
             }
         }
-        add(data, x0, y0, weights[0]);
-        add(data, x0 + 1.0, y0, weights[1]);
-        add(data, x0, y0 + 1.0, weights[2]);
-        add(data, x0 + 1.0, y0 + 1.0, weights[3]);
-    }
-    // Saturate once at the end: the sum of non-negative weights is the same
-    // in any order up to rounding, and the clamp makes overlaps exactly 1.
-    for v in data.iter_mut() {
-        *v = v.min(1.0);
+        add(acc, x0, y0, weights[0]);
+        add(acc, x0 + 1, y0, weights[1]);
+        add(acc, x0, y0 + 1, weights[2]);
+        add(acc, x0 + 1, y0 + 1, weights[3]);
     }
 }
 
@@ -506,6 +531,38 @@ mod tests {
         assert_eq!(g.get(0, 1), 1.0);
         assert!((g.get(1, 1) - 0.5).abs() < 1e-6, "{}", g.get(1, 1));
         assert_eq!(g.get(0, 0), 0.0);
+    }
+
+    #[test]
+    fn splatted_ink_sums_to_one_point_each_and_saturates() {
+        let mut a = Bitmap::new(8, 4);
+        a.set(1, 1, true);
+        let mut b = Bitmap::new(8, 4);
+        b.set(6, 2, true);
+        let c = correspondences(&a, &b, Metric::L2).unwrap();
+        // At any t both points' ink (two of them, the pair each way) is
+        // all on the frame, in sixteenths of a pixel on each axis.
+        for i in 0..=7 {
+            let mut acc = vec![0u16; 32];
+            splat_grey(&c, i as f32 / 7.0, &mut acc);
+            let sum: u32 = acc.iter().map(|&v| v as u32).sum();
+            assert_eq!(sum, 2 * GREY_ONE as u32, "{i}");
+            assert!(acc.iter().filter(|&&v| v > 0).count() <= 4);
+        }
+        // A pixel hit 300 times holds the most a u16 can, not a wrapped sum.
+        let many = Correspondences {
+            pairs: vec![[3, 1, 3, 1]; 300],
+            from_a: 300,
+            from_b: 0,
+            ..c.clone()
+        };
+        let mut acc = vec![0u16; 32];
+        splat_grey(&many, 0.5, &mut acc);
+        assert_eq!(acc[8 + 3], u16::MAX);
+        // A buffer of another size is left alone.
+        let mut small = vec![7u16; 5];
+        splat_grey(&c, 0.5, &mut small);
+        assert_eq!(small, vec![7; 5]);
     }
 
     #[test]
