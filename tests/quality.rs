@@ -23,7 +23,8 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// line layer first read the lips by their redness), from which the bounds are
+/// line layer first read the lips by their redness and drew step edges on
+/// the edge), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -37,46 +38,46 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.695,
-        groups: [0.719, 0.650, 0.725, 0.769, 0.611],
-        specks: 1,
-        ink: 0.208,
+        features: 0.655,
+        groups: [0.781, 0.600, 0.750, 0.615, 0.528],
+        specks: 3,
+        ink: 0.213,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.766,
-        groups: [0.969, 0.650, 0.875, 0.615, 0.722],
+        features: 0.788,
+        groups: [1.000, 0.700, 0.900, 0.615, 0.722],
         // The freckles, drawn as dots, are most of these.
-        specks: 28,
-        ink: 0.099,
+        specks: 26,
+        ink: 0.101,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.755,
-        groups: [0.938, 0.700, 0.725, 0.692, 0.722],
-        specks: 7,
-        ink: 0.194,
+        features: 0.777,
+        groups: [0.969, 0.650, 0.775, 0.769, 0.722],
+        specks: 8,
+        ink: 0.197,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.707,
-        groups: [0.906, 0.700, 0.825, 0.769, 0.333],
-        specks: 5,
-        ink: 0.106,
+        features: 0.700,
+        groups: [0.875, 0.700, 0.850, 0.769, 0.306],
+        specks: 2,
+        ink: 0.108,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.773,
-        groups: [0.938, 0.650, 0.925, 0.769, 0.583],
-        specks: 3,
-        ink: 0.106,
+        features: 0.800,
+        groups: [0.938, 0.650, 0.975, 0.769, 0.667],
+        specks: 4,
+        ink: 0.108,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.668,
-        groups: [0.750, 0.850, 0.625, 0.615, 0.500],
-        specks: 9,
-        ink: 0.132,
+        features: 0.708,
+        groups: [0.719, 0.850, 0.750, 0.692, 0.528],
+        specks: 15,
+        ink: 0.134,
     },
 ];
 

@@ -35,6 +35,7 @@ use super::track::{chain_length, track};
 use super::zones::{mouth_zone, nose_zone};
 use crate::face::Rect;
 use crate::raster::dt::feature_transform;
+use crate::raster::edges::gaussian_blur;
 use crate::raster::flow::{
     fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, Fdog, FdogParams,
     FlowParams,
@@ -308,7 +309,27 @@ pub fn line_layer(
     // A line is one stroke through a junction it crosses, not two that
     // stop there.
     let chains = join_through(tracks.lines, |p| free(Some(&p)));
+    // Step edges are drawn on the edge, not on its dark side where the
+    // FDoG finds them.
+    let blurred = gaussian_blur(&work, 1.0);
     let to_photo = |(x, y): (u32, u32)| [(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit];
+    let shifted = |pts: &[(u32, u32)], closed: bool| -> Vec<Point> {
+        let shifts: Vec<Point> = pts
+            .iter()
+            .map(|&(x, y)| onto_the_edge(&blurred, x as f32, y as f32, EDGE_REACH))
+            .collect();
+        // Smoothed along the line, so that it moves as a whole and does
+        // not take up the noise of the gradient.
+        let along = |i: usize| smooth(&shifts.iter().map(|v| v[i]).collect::<Vec<_>>(), closed, 3);
+        let (sx, sy) = (along(0), along(1));
+        pts.iter()
+            .zip(sx.iter().zip(&sy))
+            .map(|(&p, (dx, dy))| {
+                let q = to_photo(p);
+                [q[0] + dx * unit, q[1] + dy * unit]
+            })
+            .collect()
+    };
     let lines = chains
         .into_iter()
         .filter_map(|chain| {
@@ -333,14 +354,7 @@ pub fn line_layer(
                 } else {
                     [free(chain.points.first()), free(chain.points.last())]
                 },
-                points: destaircased(
-                    &chain
-                        .points
-                        .iter()
-                        .map(|&p| to_photo(p))
-                        .collect::<Vec<_>>(),
-                    chain.closed,
-                ),
+                points: destaircased(&shifted(&chain.points, chain.closed), chain.closed),
                 closed: chain.closed,
                 strength: smooth(&raw, chain.closed, 3),
                 length: length * unit,
@@ -535,6 +549,50 @@ pub fn destaircased(points: &[Point], closed: bool) -> Vec<Point> {
             ]
         })
         .collect()
+}
+
+/// How far a line point may move onto the edge it lies by, working pixels.
+/// The FDoG's line along a step edge lies on its dark side, about one σc
+/// in: the skeleton of that band runs up to a pixel and a half from the
+/// edge, where the contour of a chin, a lip or a jaw is seen.
+pub const EDGE_REACH: f32 = 1.5;
+
+/// The move, working pixels, that brings a line point at `(x, y)` onto the
+/// steepest point of the edge it lies by, looking up to `reach` pixels
+/// towards the light along the gradient of `blurred` (the working image
+/// blurred by σ = 1, so a pixel's noise does not steer it), in quarter
+/// pixels. A point in a valley (where the profile turns up again within
+/// three pixels towards the dark, by more than a quarter of the rise
+/// towards the light: a crease, a lash line, a hair) is a dark line, drawn
+/// where it is: no move. Nor on flat ground. Cost: about 30 bilinear
+/// samples.
+fn onto_the_edge(blurred: &GrayF, x: f32, y: f32, reach: f32) -> Point {
+    let gx = blurred.sample(x + 1.0, y) - blurred.sample(x - 1.0, y);
+    let gy = blurred.sample(x, y + 1.0) - blurred.sample(x, y - 1.0);
+    let g = gx.hypot(gy);
+    // Below about a grey level per pixel there is no edge to move onto.
+    if g.is_nan() || g <= 1e-3 {
+        return [0.0, 0.0];
+    }
+    let (ux, uy) = (gx / g, gy / g);
+    let at = |t: f32| blurred.sample(x + t * ux, y + t * uy);
+    let (here, light) = (at(0.0), at(2.0));
+    // Towards the dark the profile of a valley turns up again within three
+    // pixels, past its floor; a step's stays down. 0.02 is five grey levels.
+    let rise = at(-3.0) - at(-1.0).min(at(-2.0)).min(here);
+    if rise > 0.02 && rise > 0.25 * (light - here).abs() {
+        return [0.0, 0.0];
+    }
+    let slope = |t: f32| at(t + 0.5) - at(t - 0.5);
+    let (mut best, mut steepest) = (0.0, slope(0.0));
+    for k in 1..=(4.0 * reach).floor() as usize {
+        let t = k as f32 / 4.0;
+        let s = slope(t);
+        if s > steepest {
+            (best, steepest) = (t, s);
+        }
+    }
+    [best * ux, best * uy]
 }
 
 /// A moving average of `v` over `±r` neighbours (wrapping when `closed`),
@@ -853,6 +911,44 @@ mod tests {
         assert_eq!(s[1], [1.0, 0.0]);
         assert_eq!(s[4], [1.75, 1.75]);
         assert_eq!(destaircased(&square[..2], false), square[..2]);
+    }
+
+    #[test]
+    fn a_point_by_a_step_moves_onto_it_and_one_in_a_valley_stays() {
+        // A soft step from dark (x < 20) to light, and a dark line at x = 60
+        // on light: columns only, so the gradient runs along x.
+        let img = GrayF::from_fn(80, 20, |x, y| {
+            let _ = y;
+            let x = x as f32;
+            let step = 0.2 + 0.6 / (1.0 + (-(x - 19.5) / 0.8).exp());
+            let valley = 0.6 * (-(x - 60.0).powi(2) / 2.0).exp();
+            if x < 40.0 {
+                step
+            } else {
+                0.8 - valley
+            }
+        });
+        let blurred = gaussian_blur(&img, 1.0);
+        // A pixel and a half into the dark side: onto the edge, to within a
+        // quarter pixel; a pixel in, the same; on the edge, no move.
+        for x in [18.0f32, 18.5, 19.5] {
+            let [dx, dy] = onto_the_edge(&blurred, x, 10.0, EDGE_REACH);
+            assert!(
+                (x + dx - 19.5).abs() <= 0.25 && dy.abs() < 1e-4,
+                "{x}: {dx}"
+            );
+        }
+        // Never further than the reach.
+        let [dx, _] = onto_the_edge(&blurred, 16.0, 10.0, EDGE_REACH);
+        assert!(dx > 0.0 && dx <= EDGE_REACH, "{dx}");
+        // In the valley, at its centre or off it, and on flat paper: stays.
+        for x in [60.0f32, 59.0, 61.0, 75.0] {
+            assert_eq!(
+                onto_the_edge(&blurred, x, 10.0, EDGE_REACH),
+                [0.0, 0.0],
+                "{x}"
+            );
+        }
     }
 
     #[test]

@@ -84,6 +84,18 @@ impl GrayF {
         self.data[y * self.width + x]
     }
 
+    /// The bilinear interpolation at `(x, y)`, pixel centres at whole
+    /// coordinates, the border replicated beyond the image. Cost: four reads.
+    pub fn sample(&self, x: f32, y: f32) -> f32 {
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as isize, y0 as isize);
+        let at = |dx: isize, dy: isize| self.get_clamped(xi + dx, yi + dy);
+        let top = at(0, 0) + fx * (at(1, 0) - at(0, 0));
+        let bottom = at(0, 1) + fx * (at(1, 1) - at(0, 1));
+        top + fy * (bottom - top)
+    }
+
     /// Sets the value at `(x, y)`.
     #[inline]
     pub fn set(&mut self, x: usize, y: usize, v: f32) {
