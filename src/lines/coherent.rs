@@ -22,7 +22,10 @@
 //! lash lines, dark hair) and thin lines, which are thinned and tracked;
 //! the tracks are joined through the junctions they cross by good
 //! continuation ([`super::join`]), so a line with a spur is one stroke,
-//! and their staircase is smoothed out ([`destaircased`]).
+//! and their staircase is smoothed out ([`destaircased`]). A line along a
+//! step edge is moved onto the edge ([`EDGE_REACH`]): the FDoG finds it on
+//! the dark side. Given the photo's redness, the lips are read darker by
+//! it first ([`super::lips`]), so their outline is drawn.
 //! Everything is returned in photo pixels.
 
 use image::GrayImage;
@@ -319,8 +322,15 @@ pub fn line_layer(
             .map(|&(x, y)| onto_the_edge(&blurred, x as f32, y as f32, EDGE_REACH))
             .collect();
         // Smoothed along the line, so that it moves as a whole and does
-        // not take up the noise of the gradient.
-        let along = |i: usize| smooth(&shifts.iter().map(|v| v[i]).collect::<Vec<_>>(), closed, 3);
+        // not take up the noise of the gradient (which, fitted, would cost
+        // curves: 8 % more path data in a morph at ±3 points).
+        let along = |i: usize| {
+            smooth(
+                &shifts.iter().map(|v| v[i]).collect::<Vec<_>>(),
+                closed,
+                EDGE_SMOOTHING,
+            )
+        };
         let (sx, sy) = (along(0), along(1));
         pts.iter()
             .zip(sx.iter().zip(&sy))
@@ -556,6 +566,10 @@ pub fn destaircased(points: &[Point], closed: bool) -> Vec<Point> {
 /// in: the skeleton of that band runs up to a pixel and a half from the
 /// edge, where the contour of a chin, a lip or a jaw is seen.
 pub const EDGE_REACH: f32 = 1.5;
+
+/// The moves onto the edge are averaged over this many points to each
+/// side along a line.
+pub const EDGE_SMOOTHING: usize = 6;
 
 /// The move, working pixels, that brings a line point at `(x, y)` onto the
 /// steepest point of the edge it lies by, looking up to `reach` pixels
