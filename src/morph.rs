@@ -328,8 +328,8 @@ pub fn frame_grey(c: &Correspondences, i: usize, k: usize) -> GrayF {
 
 /// Draws the morph at parameter `t` (as in [`frame_points_at`]) as ink
 /// coverage into `out`, reusing its buffer like [`frame_bilevel_into`]:
-/// [`splat_grey`] into a scratch, read out as 0..=1.
-/// Cost: O(|L| + pixels), one scratch of two bytes per pixel.
+/// [`splat_grey`] into a scratch it allocates, read out as 0..=1.
+/// Cost: O(|L| + pixels), the scratch two bytes per pixel.
 pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
     let (w, h) = (c.width as usize, c.height as usize);
     if (out.width(), out.height()) != (w, h) {
@@ -372,9 +372,10 @@ pub fn splat_grey(c: &Correspondences, t: f32, acc: &mut [u16]) {
             continue;
         }
         let (x0, y0) = (floor(x), floor(y));
-        // Sixteenths of a pixel, rounded (16 = the next pixel): the
-        // fractions are not negative, so adding a half and truncating
-        // rounds as `round` does, without its call into libm.
+        // Sixteenths of a pixel, rounded (16 = the next pixel) by adding a
+        // half and truncating, which for fractions that are not negative is
+        // `round` but for the last bit of a sum just under a half, without
+        // its call into libm; either way the same for every run.
         let (fx, fy) = (
             ((x - x0) * 16.0 + 0.5) as u16,
             ((y - y0) * 16.0 + 0.5) as u16,

@@ -38,38 +38,38 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.661,
-        groups: [0.781, 0.600, 0.725, 0.615, 0.583],
+        features: 0.707,
+        groups: [0.781, 0.650, 0.725, 0.769, 0.611],
         specks: 3,
-        ink: 0.210,
+        ink: 0.208,
     },
     Today {
         photo: "freckles.jpg",
         features: 0.791,
         groups: [0.969, 0.750, 0.900, 0.615, 0.722],
         // The freckles, drawn as dots, are most of these.
-        specks: 30,
-        ink: 0.101,
+        specks: 29,
+        ink: 0.100,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.772,
-        groups: [0.969, 0.650, 0.750, 0.769, 0.722],
-        specks: 12,
-        ink: 0.199,
+        features: 0.766,
+        groups: [0.938, 0.650, 0.750, 0.769, 0.722],
+        specks: 11,
+        ink: 0.198,
     },
     Today {
         photo: "woman_crying.png",
         features: 0.720,
         groups: [0.875, 0.750, 0.850, 0.846, 0.278],
-        specks: 5,
+        specks: 3,
         ink: 0.108,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.793,
-        groups: [0.906, 0.650, 0.975, 0.769, 0.667],
-        specks: 3,
+        features: 0.794,
+        groups: [0.906, 0.650, 0.950, 0.769, 0.694],
+        specks: 2,
         ink: 0.107,
     },
     Today {
@@ -77,7 +77,7 @@ const TODAY: [Today; 6] = [
         features: 0.708,
         groups: [0.719, 0.850, 0.750, 0.692, 0.528],
         specks: 11,
-        ink: 0.134,
+        ink: 0.133,
     },
 ];
 

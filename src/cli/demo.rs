@@ -83,13 +83,15 @@ pub fn run(a: DemoArgs, quiet: bool) -> Result<(), CliError> {
         let (mut lines, mut threshold) = (0, 0);
         // Styles that ask for the same analysis share it.
         let mut analysed: Option<(AnalysisOptions, Analysis)> = None;
+        let mut red = None;
         for &style_name in builtin_names() {
             let style = builtin(style_name).ok_or_else(|| {
                 CliError::internal(format!("built-in style {style_name} is missing"))
             })?;
             let opts = AnalysisOptions::default().for_style(&style);
             if analysed.as_ref().is_none_or(|(o, _)| *o != opts) {
-                let analysis = analyze(&photo.luma, photo.red().as_ref(), &photo.layout, &opts);
+                let red = red.get_or_insert_with(|| photo.red());
+                let analysis = analyze(&photo.luma, red.as_ref(), &photo.layout, &opts);
                 analysed = Some((opts, analysis));
             }
             let Some((_, analysis)) = &analysed else {

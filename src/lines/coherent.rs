@@ -316,7 +316,7 @@ pub fn line_layer(
     // FDoG finds them.
     let blurred = gaussian_blur(&work, 1.0);
     let to_photo = |(x, y): (u32, u32)| [(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit];
-    let shifted = |pts: &[(u32, u32)], closed: bool| -> Vec<Point> {
+    let shifted = |pts: &[(u32, u32)], closed: bool, free_ends: [bool; 2]| -> Vec<Point> {
         let shifts: Vec<Point> = pts
             .iter()
             .map(|&(x, y)| onto_the_edge(&blurred, x as f32, y as f32, EDGE_REACH))
@@ -332,11 +332,26 @@ pub fn line_layer(
             )
         };
         let (sx, sy) = (along(0), along(1));
+        // An end that meets another line at a junction stays on it: the
+        // move fades in over the smoothing's reach from there.
+        let n = pts.len();
+        let fade = |i: usize| {
+            let reach = EDGE_SMOOTHING as f32;
+            let mut f = 1.0f32;
+            if !closed && !free_ends[0] {
+                f = f.min(i as f32 / reach);
+            }
+            if !closed && !free_ends[1] {
+                f = f.min((n - 1 - i) as f32 / reach);
+            }
+            f.min(1.0)
+        };
         pts.iter()
             .zip(sx.iter().zip(&sy))
-            .map(|(&p, (dx, dy))| {
-                let q = to_photo(p);
-                [q[0] + dx * unit, q[1] + dy * unit]
+            .enumerate()
+            .map(|(i, (&p, (dx, dy)))| {
+                let (q, f) = (to_photo(p), fade(i) * unit);
+                [q[0] + dx * f, q[1] + dy * f]
             })
             .collect()
     };
@@ -358,13 +373,17 @@ pub fn line_layer(
                     strength.get(x, y).max(band)
                 })
                 .collect();
+            let free_ends = if chain.closed {
+                [false; 2]
+            } else {
+                [free(chain.points.first()), free(chain.points.last())]
+            };
             Some(InkLine {
-                free_ends: if chain.closed {
-                    [false; 2]
-                } else {
-                    [free(chain.points.first()), free(chain.points.last())]
-                },
-                points: destaircased(&shifted(&chain.points, chain.closed), chain.closed),
+                free_ends,
+                points: destaircased(
+                    &shifted(&chain.points, chain.closed, free_ends),
+                    chain.closed,
+                ),
                 closed: chain.closed,
                 strength: smooth(&raw, chain.closed, 3),
                 length: length * unit,
@@ -584,7 +603,8 @@ fn onto_the_edge(blurred: &GrayF, x: f32, y: f32, reach: f32) -> Point {
     let gx = blurred.sample(x + 1.0, y) - blurred.sample(x - 1.0, y);
     let gy = blurred.sample(x, y + 1.0) - blurred.sample(x, y - 1.0);
     let g = gx.hypot(gy);
-    // Below about a grey level per pixel there is no edge to move onto.
+    // Below an eighth of a grey level per pixel there is no direction to
+    // move in.
     if g.is_nan() || g <= 1e-3 {
         return [0.0, 0.0];
     }

@@ -16,9 +16,10 @@ use super::zones::Zone;
 use crate::raster::edges::gaussian_blur;
 use crate::raster::GrayF;
 
-/// The redness (R − G, grey levels) that counts as a clear difference of
-/// hue: a zone whose redness spread is smaller is grey or nearly so, and
-/// its noise is not toned up into lines.
+/// The redness (R − G, grey levels) from skin to lips below which a zone is
+/// grey or nearly so and is not toned; the contrast reaches its full value
+/// at twice this. Lips on the samples spread by 6 to 20 levels (the lower
+/// on desaturated video frames at reduced contrast).
 pub const MIN_SPREAD: f32 = 4.0;
 
 /// The part of the way from the skin's redness to the lips' below which a
@@ -27,7 +28,7 @@ pub const MIN_SPREAD: f32 = 4.0;
 pub const KNEE: f32 = 0.3;
 
 /// The blur of the redness, as a fraction of the face width (1.5 px on a
-/// 250-px face): colour is stored at half resolution or less in JPEG and
+/// 250-px face, never under 1 px): colour is stored at half resolution or less in JPEG and
 /// video, in blocks that would otherwise draw as steps.
 const BLUR: f32 = 0.006;
 
@@ -36,7 +37,8 @@ const BLUR: f32 = 0.006;
 /// the skin at the zone's median redness and the lips at its 95th
 /// percentile, a pixel more than [`KNEE`] of the way from one to the other
 /// is darkened in proportion, by `contrast` grey levels at the lips'
-/// redness and beyond, times the zone's weight. `face_width` (photo
+/// redness and beyond (less where the spread from skin to lips is under
+/// twice [`MIN_SPREAD`]), times the zone's weight. `face_width` (photo
 /// pixels) sizes the blur the redness is read through. A zone whose
 /// redness spreads less than [`MIN_SPREAD`] from skin to lips, a
 /// `contrast` of 0, or planes of two sizes leave `luma` as it is. Cost:
@@ -78,11 +80,17 @@ pub fn lip_toned(
     }
     let n = inside.len();
     let skin = *inside.select_nth_unstable_by(n / 2, f32::total_cmp).1;
-    let lips = *inside.select_nth_unstable_by(n * 19 / 20, f32::total_cmp).1;
+    let lips = *inside
+        .select_nth_unstable_by(n - 1 - (n - 1) / 20, f32::total_cmp)
+        .1;
     let spread = lips - skin;
-    if spread < MIN_SPREAD {
+    // The contrast rises from nothing at MIN_SPREAD to full at twice it, so
+    // a zone's colour noise is never toned up into lines all at once.
+    let gain = ((spread - MIN_SPREAD) / MIN_SPREAD).clamp(0.0, 1.0);
+    if gain <= 0.0 {
         return out;
     }
+    let contrast = contrast * gain;
     for y in 0..zh {
         for x in 0..zw {
             let m = weight(x, y);
@@ -142,9 +150,15 @@ mod tests {
         let (_, zone) = face_with_lips(170);
         let grey = GrayImage::from_pixel(320, 320, image::Luma([128]));
         assert_eq!(lip_toned(&luma, &grey, &zone, 48.0, 250.0), luma);
-        // Lips hardly redder than the skin are noise, not lips.
+        // Lips hardly redder than the skin are noise, not lips; a little
+        // redder, they are toned by part of the contrast: half at a spread
+        // of one and a half times MIN_SPREAD.
         let (faint, _) = face_with_lips(143);
         assert_eq!(lip_toned(&luma, &faint, &zone, 48.0, 250.0), luma);
+        let flat = GrayImage::from_pixel(320, 320, image::Luma([170]));
+        let (pale, _) = face_with_lips(146);
+        let toned = lip_toned(&flat, &pale, &zone, 48.0, 250.0);
+        assert_eq!(toned.get_pixel(160, 225).0[0], 170 - 24);
         let (red, _) = face_with_lips(170);
         assert_eq!(lip_toned(&luma, &red, &zone, 0.0, 250.0), luma);
         let small = GrayImage::from_pixel(100, 100, image::Luma([200]));

@@ -102,7 +102,7 @@ impl Zone {
     /// when the zone lies outside).
     pub fn pixels(&self, w: u32, h: u32) -> (u32, u32, u32, u32) {
         let clip = |v: f32, n: u32| v.clamp(0.0, n as f32) as u32;
-        let f = self.feather;
+        let f = self.feather.max(1e-3);
         let (x0, x1) = (
             clip((self.x0 - f).floor(), w),
             clip((self.x1 + f).ceil(), w),

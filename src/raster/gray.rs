@@ -85,7 +85,8 @@ impl GrayF {
     }
 
     /// The bilinear interpolation at `(x, y)`, pixel centres at whole
-    /// coordinates, the border replicated beyond the image. Cost: four reads.
+    /// coordinates, the border replicated beyond the image, which must not
+    /// be empty. Cost: four reads.
     pub fn sample(&self, x: f32, y: f32) -> f32 {
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
