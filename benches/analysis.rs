@@ -16,7 +16,7 @@ use linemorph::face::{detect_face, layout_from_face, refine_eyes};
 use linemorph::portrait::{analyze, AnalysisOptions};
 use linemorph::raster::edges::{canny, log_edges, EdgeParams};
 use linemorph::raster::flow::{flow_dog, tangent_flow, FdogParams, FlowParams};
-use linemorph::raster::luma::luma;
+use linemorph::raster::luma::{luma, redness};
 use linemorph::raster::otsu::{histogram, otsu_threshold, two_tone};
 use linemorph::raster::thin::thin;
 use linemorph::raster::GrayF;
@@ -30,6 +30,7 @@ fn photo() -> image::RgbImage {
 fn bench(c: &mut Criterion) {
     let rgb = photo();
     let y = luma(&rgb);
+    let red = redness(&rgb);
     let face = detect_face(&y).expect("a face in the sample");
     let layout = refine_eyes(&layout_from_face(face, 1024, 1024), &y);
     let opts = AnalysisOptions::default();
@@ -42,7 +43,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("analysis-1024");
     group.sample_size(10);
     group.bench_function("whole analysis (layout given)", |b| {
-        b.iter(|| analyze(black_box(&y), None, &layout, &opts))
+        b.iter(|| analyze(black_box(&y), Some(&red), &layout, &opts))
     });
     group.bench_function("face detection", |b| b.iter(|| detect_face(black_box(&y))));
     group.bench_function("luma", |b| b.iter(|| luma(black_box(&rgb))));
