@@ -668,8 +668,8 @@ impl Animation {
                         // The ink saturates: only the grey between is mixed,
                         // from a table of its levels.
                         let one = GREY_ONE as usize;
-                        let shades: Vec<[u8; 3]> =
-                            (0..=one).map(|g| mix(g as f32 / one as f32)).collect();
+                        let shades: [[u8; 3]; GREY_ONE as usize + 1] =
+                            std::array::from_fn(|g| mix(g as f32 / one as f32));
                         surface.clear(shades[0]);
                         for (k, g) in canvas.grey.iter_mut().enumerate() {
                             if *g > 0 {

@@ -514,12 +514,16 @@ mod tests {
         assert!(mean_x > 22.0 && mean_x < 38.0, "mean x {mean_x}");
     }
 
+    /// A `w × h` bitmap inked at `(x, y)` alone.
+    fn dot(w: usize, h: usize, x: usize, y: usize) -> Bitmap {
+        let mut b = Bitmap::new(w, h);
+        b.set(x, y, true);
+        b
+    }
+
     #[test]
     fn single_pixels_travel_in_a_straight_line() {
-        let mut a = Bitmap::new(11, 3);
-        a.set(0, 1, true);
-        let mut b = Bitmap::new(11, 3);
-        b.set(10, 1, true);
+        let (a, b) = (dot(11, 3, 0, 1), dot(11, 3, 10, 1));
         let c = correspondences(&a, &b, Metric::L2).unwrap();
         assert_eq!(c.pairs, vec![[0, 1, 10, 1], [0, 1, 10, 1]]);
         for i in 0..=10 {
@@ -536,10 +540,9 @@ mod tests {
 
     #[test]
     fn splatted_ink_sums_to_one_point_each_and_saturates() {
-        let mut a = Bitmap::new(8, 4);
-        a.set(1, 1, true);
-        let mut b = Bitmap::new(8, 4);
-        b.set(6, 2, true);
+        // B's dot is in the last row and column, where the points arrive by
+        // the bordered path, not the four-cell one.
+        let (a, b) = (dot(8, 4, 1, 1), dot(8, 4, 7, 3));
         let c = correspondences(&a, &b, Metric::L2).unwrap();
         // At any t both points' ink (two of them, the pair each way) is
         // all on the frame, in sixteenths of a pixel on each axis.
@@ -550,6 +553,9 @@ mod tests {
             assert_eq!(sum, 2 * GREY_ONE as u32, "{i}");
             assert!(acc.iter().filter(|&&v| v > 0).count() <= 4);
         }
+        let mut end = vec![0u16; 32];
+        splat_grey(&c, 1.0, &mut end);
+        assert_eq!(end[3 * 8 + 7], 2 * GREY_ONE);
         // A pixel hit 300 times holds the most a u16 can, not a wrapped sum.
         let many = Correspondences {
             pairs: vec![[3, 1, 3, 1]; 300],

@@ -308,9 +308,9 @@ pub fn threshold_for(luma: &GrayImage, layout: &Layout, source: ThresholdSource)
 
 /// Runs the whole analysis of a photo's luma, and of its redness `red` (see
 /// [`crate::raster::luma::redness`]) when it has colour: the line layer
-/// reads the lips' outline from it. Cost: O(photo pixels) for the two-tone image,
-/// the line layer and their distance transforms, plus O(enlarged window
-/// pixels) per window.
+/// reads the lips' outline from it. Cost: O(photo pixels) for the
+/// two-tone image, the line layer and their distance transforms, plus
+/// O(enlarged window pixels) per window.
 pub fn analyze(
     luma: &GrayImage,
     red: Option<&GrayImage>,

@@ -16,8 +16,8 @@
 //! σc, are found by a second FDoG at half the size; its lines are added on
 //! the face where the fine scale has nothing near. The nose, whose wings
 //! and nostrils are soft shading edges, is filtered with a lower contrast
-//! floor ([`LineParams::nose_rho`] in [`super::zones::nose_zone`]). Pinholes in the ink
-//! are filled ([`HOLE_SIDE`]), and it is split into
+//! floor ([`LineParams::nose_rho`] in [`super::zones::nose_zone`]).
+//! Pinholes in the ink are filled ([`HOLE_SIDE`]), and it is split into
 //! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
 //! lash lines, dark hair) and thin lines, which are thinned and tracked;
 //! the tracks are joined through the junctions they cross by good
@@ -70,9 +70,9 @@ pub struct LineParams {
     pub background_contrast: f32,
     /// Whether soft contours are sought at half size on the face.
     pub coarse: bool,
-    /// ρ on the nose ([`super::zones::nose_zone`]): its wings and nostrils are soft
-    /// shading edges, drawn only with a lower contrast floor (a ρ nearer to
-    /// one) than the rest of the face. Equal to `fdog.rho`, the nose is
+    /// ρ on the nose ([`super::zones::nose_zone`]): its wings and nostrils
+    /// are soft shading edges, drawn only with a lower contrast floor (a ρ
+    /// nearer to one) than the rest of the face. Equal to `fdog.rho`, the nose is
     /// filtered as the rest.
     pub nose_rho: f32,
     /// Grey levels the lips are darkened by at their reddest, where the
@@ -154,10 +154,12 @@ pub struct LineLayer {
 /// windows `eyes` (photo pixels; the pupil found in each is drawn as a
 /// solid dot). With the photo's redness `red` (see
 /// [`crate::raster::luma::redness`]), the lips are read darker by it
-/// ([`LineParams::lip_contrast`]). Cost at a working size of `n` pixels: the ETF and FDoG (about
-/// 100 multiply-adds and 30 bilinear samples per pixel, in parallel over
-/// rows) and a quarter of that again for the coarse scale, three exact
-/// distance transforms, thinning and tracking, all O(n).
+/// ([`LineParams::lip_contrast`]). Cost at a working size of `n` pixels:
+/// the ETF and FDoG (about 100 multiply-adds and 30 bilinear samples per
+/// pixel, in parallel over rows) and a quarter of that again for the
+/// coarse scale, three exact distance transforms, thinning and tracking,
+/// a blur and about 30 samples per line point for the moves onto edges,
+/// all O(n).
 pub fn line_layer(
     luma: &GrayImage,
     red: Option<&GrayImage>,
@@ -166,14 +168,10 @@ pub fn line_layer(
     params: &LineParams,
 ) -> LineLayer {
     let face_width = face.w as f32;
-    let toned;
-    let luma = match (red, mouth_zone(face, eyes)) {
-        (Some(red), Some(zone)) if params.lip_contrast > 0.0 => {
-            toned = lip_toned(luma, red, &zone, params.lip_contrast, face_width);
-            &toned
-        }
-        _ => luma,
-    };
+    let toned = red
+        .zip(mouth_zone(face, eyes))
+        .and_then(|(red, zone)| lip_toned(luma, red, &zone, params.lip_contrast, face_width));
+    let luma = toned.as_ref().unwrap_or(luma);
     let (w, h) = luma.dimensions();
     if w == 0 || h == 0 {
         return LineLayer {

@@ -28,8 +28,8 @@ pub const MIN_SPREAD: f32 = 4.0;
 pub const KNEE: f32 = 0.3;
 
 /// The blur of the redness, as a fraction of the face width (1.5 px on a
-/// 250-px face, never under 1 px): colour is stored at half resolution or less in JPEG and
-/// video, in blocks that would otherwise draw as steps.
+/// 250-px face, never under 1 px): colour is stored at half resolution or
+/// less in JPEG and video, in blocks that would otherwise draw as steps.
 const BLUR: f32 = 0.006;
 
 /// `luma` darkened in `zone` where `red` (the photo's `128 + R − G`, see
@@ -41,24 +41,24 @@ const BLUR: f32 = 0.006;
 /// twice [`MIN_SPREAD`]), times the zone's weight. `face_width` (photo
 /// pixels) sizes the blur the redness is read through. A zone whose
 /// redness spreads less than [`MIN_SPREAD`] from skin to lips, a
-/// `contrast` of 0, or planes of two sizes leave `luma` as it is. Cost:
-/// O(zone pixels), with a Gaussian blur and two selections over them.
+/// `contrast` of 0, or planes of two sizes leave `luma` as it is: `None`,
+/// and nothing is copied. Cost: O(zone pixels), with a Gaussian blur and
+/// two selections over them, and a copy of `luma` when it is toned.
 pub fn lip_toned(
     luma: &GrayImage,
     red: &GrayImage,
     zone: &Zone,
     contrast: f32,
     face_width: f32,
-) -> GrayImage {
-    let mut out = luma.clone();
+) -> Option<GrayImage> {
     let (w, h) = luma.dimensions();
     if red.dimensions() != (w, h) || contrast.is_nan() || contrast <= 0.0 {
-        return out;
+        return None;
     }
     let (x0, y0, x1, y1) = zone.pixels(w, h);
     let (zw, zh) = ((x1 - x0) as usize, (y1 - y0) as usize);
     if zw < 2 || zh < 2 {
-        return out;
+        return None;
     }
     let plane = GrayF::from_fn(zw, zh, |x, y| {
         red.get_pixel(x0 + x as u32, y0 + y as u32).0[0] as f32
@@ -76,7 +76,7 @@ pub fn lip_toned(
         .map(|(x, y)| smooth.get(x, y))
         .collect();
     if inside.len() < 2 {
-        return out;
+        return None;
     }
     let n = inside.len();
     let skin = *inside.select_nth_unstable_by(n / 2, f32::total_cmp).1;
@@ -88,9 +88,10 @@ pub fn lip_toned(
     // a zone's colour noise is never toned up into lines all at once.
     let gain = ((spread - MIN_SPREAD) / MIN_SPREAD).clamp(0.0, 1.0);
     if gain <= 0.0 {
-        return out;
+        return None;
     }
     let contrast = contrast * gain;
+    let mut out = luma.clone();
     for y in 0..zh {
         for x in 0..zw {
             let m = weight(x, y);
@@ -104,7 +105,7 @@ pub fn lip_toned(
             }
         }
     }
-    out
+    Some(out)
 }
 
 #[cfg(test)]
@@ -129,7 +130,7 @@ mod tests {
     fn redder_lips_are_read_darker_and_the_skin_is_not() {
         let luma = GrayImage::from_pixel(320, 320, image::Luma([170]));
         let (red, zone) = face_with_lips(170);
-        let out = lip_toned(&luma, &red, &zone, 48.0, 250.0);
+        let out = lip_toned(&luma, &red, &zone, 48.0, 250.0).unwrap();
         let at = |x: u32, y: u32| out.get_pixel(x, y).0[0];
         // The middle of the lips by the full contrast, the skin of the zone
         // and everything outside it not at all.
@@ -149,19 +150,19 @@ mod tests {
         let luma = GrayImage::from_fn(320, 320, |x, y| image::Luma([(x ^ y) as u8]));
         let (_, zone) = face_with_lips(170);
         let grey = GrayImage::from_pixel(320, 320, image::Luma([128]));
-        assert_eq!(lip_toned(&luma, &grey, &zone, 48.0, 250.0), luma);
+        assert_eq!(lip_toned(&luma, &grey, &zone, 48.0, 250.0), None);
         // Lips hardly redder than the skin are noise, not lips; a little
         // redder, they are toned by part of the contrast: half at a spread
         // of one and a half times MIN_SPREAD.
         let (faint, _) = face_with_lips(143);
-        assert_eq!(lip_toned(&luma, &faint, &zone, 48.0, 250.0), luma);
+        assert_eq!(lip_toned(&luma, &faint, &zone, 48.0, 250.0), None);
         let flat = GrayImage::from_pixel(320, 320, image::Luma([170]));
         let (pale, _) = face_with_lips(146);
-        let toned = lip_toned(&flat, &pale, &zone, 48.0, 250.0);
+        let toned = lip_toned(&flat, &pale, &zone, 48.0, 250.0).unwrap();
         assert_eq!(toned.get_pixel(160, 225).0[0], 170 - 24);
         let (red, _) = face_with_lips(170);
-        assert_eq!(lip_toned(&luma, &red, &zone, 0.0, 250.0), luma);
+        assert_eq!(lip_toned(&luma, &red, &zone, 0.0, 250.0), None);
         let small = GrayImage::from_pixel(100, 100, image::Luma([200]));
-        assert_eq!(lip_toned(&luma, &small, &zone, 48.0, 250.0), luma);
+        assert_eq!(lip_toned(&luma, &small, &zone, 48.0, 250.0), None);
     }
 }

@@ -26,7 +26,8 @@ pub fn nose_zone(face: Rect, eyes: &[Rect]) -> Option<Zone> {
 /// adult face the mouth is about `d` wide and its slit about 1.1 `d` below
 /// the eyes; the zone's depth takes a smile's raised corners and the lower
 /// lip of an open mouth, and its top the nostrils' lower edge (their
-/// redness sets them off from the upper lip). `None` unless there are two eyes and a face box.
+/// redness sets them off from the upper lip). `None` unless there are two
+/// eyes and a face box.
 pub fn mouth_zone(face: Rect, eyes: &[Rect]) -> Option<Zone> {
     below_the_eyes(face, eyes, 0.6, (0.64, 1.45), 0.1)
 }
@@ -84,7 +85,7 @@ impl Zone {
             .max(x - self.x1)
             .max(self.y0 - y)
             .max(y - self.y1);
-        (1.0 - out.max(0.0) / self.feather.max(1e-3)).clamp(0.0, 1.0)
+        (1.0 - out.max(0.0) / self.soft_edge()).clamp(0.0, 1.0)
     }
 
     /// A value per working pixel (`unit` photo pixels each, `w × h` of
@@ -97,12 +98,18 @@ impl Zone {
         })
     }
 
+    /// The feather as [`Zone::weight`] and [`Zone::pixels`] read it: never
+    /// quite zero, so that a hard-edged zone still has its rectangle.
+    fn soft_edge(&self) -> f32 {
+        self.feather.max(1e-3)
+    }
+
     /// The photo pixels where the weight is above zero, as `(x0, y0, x1,
     /// y1)` with the ends exclusive, clipped to a `w × h` photo (empty
     /// when the zone lies outside).
     pub fn pixels(&self, w: u32, h: u32) -> (u32, u32, u32, u32) {
         let clip = |v: f32, n: u32| v.clamp(0.0, n as f32) as u32;
-        let f = self.feather.max(1e-3);
+        let f = self.soft_edge();
         let (x0, x1) = (
             clip((self.x0 - f).floor(), w),
             clip((self.x1 + f).ceil(), w),
