@@ -33,16 +33,31 @@ const EPSILON: f32 = 1.0 / 512.0;
 
 /// The signed-area accumulator of one canvas, reused from frame to frame.
 /// Memory: 4 bytes per pixel.
+///
+/// It works on a window of the canvas, the whole of it unless
+/// [`Coverage::window`] narrows it to the box of the next path: a morph
+/// frame is thousands of thin strokes spread over the canvas, and an
+/// accumulator the canvas's size keeps few of their cells in cache (each row
+/// a stroke crosses was a miss: most of the time of a GIF frame's
+/// rasterizing). Within a window the cells of one stroke lie together.
 pub struct Coverage {
+    /// The canvas, pixels.
     w: usize,
     h: usize,
+    /// The window: its top left corner and size, pixels, within the canvas.
+    x0: usize,
+    y0: usize,
+    ww: usize,
+    wh: usize,
+    /// The window's cells, row-major with its width; zero outside the spans
+    /// touched since the last resolve.
     acc: Vec<f32>,
-    /// The rows touched since the last resolve, `lo..hi`.
+    /// The window's rows touched since the last resolve, `lo..hi`.
     rows: (usize, usize),
-    /// Per row, the columns touched since the last resolve, `lo..hi`: past
-    /// the last, a row's running sum is its closed outlines' total, zero.
-    /// Per row, so a long diagonal line resolves the cells along it and
-    /// not the box it spans.
+    /// Per window row, the window's columns touched since the last resolve,
+    /// `lo..hi`: past the last, a row's running sum is its closed outlines'
+    /// total, zero. Per row, so a long diagonal line resolves the cells
+    /// along it and not the box it spans.
     cols: Vec<(u32, u32)>,
 }
 
@@ -52,10 +67,48 @@ impl Coverage {
         Coverage {
             w,
             h,
+            x0: 0,
+            y0: 0,
+            ww: w,
+            wh: h,
             acc: vec![0.0; w * h],
             rows: (h, 0),
             cols: vec![(w as u32, 0); h],
         }
+    }
+
+    /// Narrows the accumulator to the canvas's pixels that `min..max`
+    /// (pixels) touches, or widens it back to the whole canvas (`None`), for
+    /// the paths added up to the next [`Coverage::resolve`]. Every path
+    /// added then must lie within the box: the coverage outside the window
+    /// is lost. Only between a resolve and the next add (it does nothing
+    /// otherwise). The coverage inside is the same, to the bit, as without
+    /// a window: coordinates stay the canvas's and only the cells' indices
+    /// move. Cost: O(the window's rows).
+    pub fn window(&mut self, bounds: Option<(Point, Point)>) {
+        if self.rows.0 < self.rows.1 {
+            return;
+        }
+        let (x0, y0, x1, y1) = match bounds {
+            // NaN bounds compare false and give the whole canvas.
+            Some((lo, hi)) if lo[0] <= hi[0] && lo[1] <= hi[1] => {
+                let clip = |v: f32, n: usize| v.clamp(0.0, n as f32) as usize;
+                // A cell's right neighbour takes the rest of its area, and a
+                // piece crossing a row's top or bottom edge counts in that
+                // row: one more column and row than the box covers.
+                (
+                    clip(floor(lo[0]), self.w),
+                    clip(floor(lo[1]), self.h),
+                    clip(floor(hi[0]) + 2.0, self.w),
+                    clip(floor(hi[1]) + 1.0, self.h),
+                )
+            }
+            _ => (0, 0, self.w, self.h),
+        };
+        (self.x0, self.y0) = (x0, y0);
+        (self.ww, self.wh) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+        self.rows = (self.wh, 0);
+        self.cols[..self.wh].fill((self.ww as u32, 0));
     }
 
     /// Adds the edge from `a` to `b` (pixels; any part outside the canvas
@@ -75,18 +128,22 @@ impl Coverage {
         } else {
             return;
         };
-        let top = p[1].max(0.0);
-        let bottom = q[1].min(self.h as f32);
-        if top >= bottom || self.w == 0 {
+        let top = p[1].max(self.y0 as f32);
+        let bottom = q[1].min((self.y0 + self.wh) as f32);
+        if top >= bottom || self.ww == 0 {
             return;
         }
         let dxdy = (q[0] - p[0]) / (q[1] - p[1]);
         let x_at = |y: f32| p[0] + (y - p[1]) * dxdy;
         // Through i32: a saturating cast to usize costs several times more,
-        // and both values lie in 0..=h here.
+        // and both values lie in 0..=h here. Rows are the canvas's; the
+        // window's start at `y0`.
         let first = top as i32 as usize;
-        let last = ((bottom as i32 as usize) + 1).min(self.h);
-        self.rows = (self.rows.0.min(first), self.rows.1.max(last));
+        let last = ((bottom as i32 as usize) + 1).min(self.y0 + self.wh);
+        self.rows = (
+            self.rows.0.min(first - self.y0),
+            self.rows.1.max(last - self.y0),
+        );
         let mut y0 = top;
         let mut x0 = x_at(top);
         for row in first..last {
@@ -104,24 +161,25 @@ impl Coverage {
         }
     }
 
-    /// The part of an edge within one row, from `xa` to `xb`, of signed
-    /// height `d`: shared among the columns it crosses in proportion to
-    /// its run through each (it is straight). The row's touched span is
-    /// widened once here, not per cell: a flattened curve is mostly pieces
-    /// within one or two cells.
+    /// The part of an edge within one row (of the canvas), from `xa` to
+    /// `xb`, of signed height `d`: shared among the columns it crosses in
+    /// proportion to its run through each (it is straight). The row's
+    /// touched span is widened once here, not per cell: a flattened curve is
+    /// mostly pieces within one or two cells.
     #[inline]
     fn row_piece(&mut self, row: usize, xa: f32, xb: f32, d: f32) {
         let (l, r) = if xa < xb { (xa, xb) } else { (xb, xa) };
         let first = floor(l);
-        // Columns first..=floor(r) and the one after, on the canvas; a
-        // piece reaching past the right edge leaves the sum non-zero up to
-        // it, and one left of it lands on column 0.
-        let wf = self.w as f32;
-        let lo = first.clamp(0.0, wf - 1.0) as u32;
-        let hi = (floor(r) + 2.0).clamp(1.0, wf) as u32;
-        let span = &mut self.cols[row];
+        // Columns first..=floor(r) and the one after, in the window; a
+        // piece reaching past its right edge leaves the sum non-zero up to
+        // it, and one left of it lands on its first column.
+        let (left, right) = (self.x0 as f32, (self.x0 + self.ww) as f32);
+        let lo = (first.clamp(left, right - 1.0) - left) as u32;
+        let hi = ((floor(r) + 2.0).clamp(left + 1.0, right) - left) as u32;
+        let wrow = row - self.y0;
+        let span = &mut self.cols[wrow];
         *span = (span.0.min(lo), span.1.max(hi));
-        let base = row * self.w;
+        let base = wrow * self.ww;
         if r <= first + 1.0 {
             self.cell(base, first, 0.5 * (l + r), d);
             return;
@@ -129,15 +187,15 @@ impl Coverage {
         let per_px = d / (r - l);
         let mut x = l;
         let mut c = first;
-        // Columns left of the canvas all land on column 0: merge them.
-        if c < 0.0 {
-            let end = r.min(0.0);
-            self.cell(base, -1.0, 0.0, per_px * (end - l));
+        // Columns left of the window all land on its first: merge them.
+        if c < left {
+            let end = r.min(left);
+            self.cell(base, left - 1.0, 0.0, per_px * (end - l));
             x = end;
-            c = 0.0;
+            c = left;
         }
-        // Right of the canvas the rest covers nothing.
-        while x < r && c < wf {
+        // Right of the window the rest covers nothing.
+        while x < r && c < right {
             let end = (c + 1.0).min(r);
             self.cell(base, c, 0.5 * (x + end), per_px * (end - x));
             x = end;
@@ -145,23 +203,23 @@ impl Coverage {
         }
     }
 
-    /// A piece of edge inside column `c` of the row starting at `base`, at
-    /// mean x `xm`, of signed height `d`: the cell gets the area right of
-    /// the piece, the next cell the rest, so the running sum holds `d`
-    /// from there on.
+    /// A piece of edge inside column `c` (of the canvas) of the window's
+    /// row starting at `base`, at mean x `xm`, of signed height `d`: the
+    /// cell gets the area right of the piece, the next cell the rest, so the
+    /// running sum holds `d` from there on.
     #[inline]
     fn cell(&mut self, base: usize, c: f32, xm: f32, d: f32) {
-        if c < 0.0 {
+        if c < self.x0 as f32 {
             self.acc[base] += d;
             return;
         }
-        let ci = c as i32 as usize;
-        if ci >= self.w {
+        let ci = c as i32 as usize - self.x0;
+        if ci >= self.ww {
             return;
         }
         let f = (xm - c).clamp(0.0, 1.0);
         self.acc[base + ci] += d * (1.0 - f);
-        if ci + 1 < self.w {
+        if ci + 1 < self.ww {
             self.acc[base + ci + 1] += d * f;
         }
     }
@@ -278,10 +336,11 @@ impl Coverage {
     /// crosses a pixel. Cost: O(the span of pixels touched in each row).
     pub fn resolve(&mut self, rule: FillRule, mut f: impl FnMut(usize, f32)) {
         let (lo, hi) = self.rows;
-        for row in lo..hi.min(self.h) {
-            let (left, right) = std::mem::replace(&mut self.cols[row], (self.w as u32, 0));
-            let start = row * self.w + left as usize;
-            let cells = &mut self.acc[start..row * self.w + right.max(left) as usize];
+        for row in lo..hi.min(self.wh) {
+            let (left, right) = std::mem::replace(&mut self.cols[row], (self.ww as u32, 0));
+            let start = row * self.ww + left as usize;
+            let cells = &mut self.acc[start..row * self.ww + right.max(left) as usize];
+            let pixel = (self.y0 + row) * self.w + self.x0 + left as usize;
             let mut sum = 0.0f32;
             for (x, a) in cells.iter_mut().enumerate() {
                 sum += *a;
@@ -291,11 +350,11 @@ impl Coverage {
                     FillRule::EvenOdd => even_odd(sum),
                 };
                 if c > EPSILON {
-                    f(start + x, c);
+                    f(pixel + x, c);
                 }
             }
         }
-        self.rows = (self.h, 0);
+        self.rows = (self.wh, 0);
     }
 }
 
@@ -430,6 +489,7 @@ pub fn render_frame<S: Surface>(drawing: &Drawing, surface: &mut S, cov: &mut Co
             // An SVG viewer fills each even-odd path by itself: windings of
             // two paths must not cancel.
             Paint::Fill { even_odd: true } => {
+                cov.window(bounds(&first.paths, reach(first)));
                 add_item(first, cov);
                 surface.composite(cov, FillRule::EvenOdd, first.color, opacity);
                 i += 1;
@@ -441,13 +501,16 @@ pub fn render_frame<S: Surface>(drawing: &Drawing, surface: &mut S, cov: &mut Co
             Paint::Stroke { width, cap, join } if opacity >= 1.0 => {
                 let stroke = sk_stroke(width, cap, join);
                 for k in 0..first.paths.len() {
-                    add_stroke(&first.paths[k..k + 1], &stroke, cov);
+                    let one = &first.paths[k..k + 1];
+                    cov.window(bounds(one, reach(first)));
+                    add_stroke(one, &stroke, cov);
                     surface.composite(cov, FillRule::Winding, first.color, opacity);
                 }
                 i += 1;
             }
             // An opaque fill by itself, for the same reason.
             Paint::Fill { .. } if opacity >= 1.0 => {
+                cov.window(bounds(&first.paths, reach(first)));
                 add_item(first, cov);
                 surface.composite(cov, FillRule::Winding, first.color, opacity);
                 i += 1;
@@ -455,14 +518,61 @@ pub fn render_frame<S: Surface>(drawing: &Drawing, surface: &mut S, cov: &mut Co
             _ => {
                 let mut j = i;
                 while j < items.len() && (j == i || runs_with(first, items[j])) {
-                    add_item(items[j], cov);
                     j += 1;
                 }
+                let run = &items[i..j];
+                cov.window(
+                    run.iter()
+                        .filter_map(|it| bounds(&it.paths, reach(it)))
+                        .reduce(union),
+                );
+                run.iter().for_each(|it| add_item(it, cov));
                 surface.composite(cov, FillRule::Winding, first.color, opacity);
                 i = j;
             }
         }
     }
+}
+
+/// How far an item's ink may reach past its paths' points, pixels: a fill
+/// lies within their hull; a stroke's outline reaches half its width out,
+/// a miter join up to the miter limit (tiny-skia's 4) times that.
+fn reach(item: &Item) -> f32 {
+    match item.paint {
+        Paint::Fill { .. } => 0.0,
+        Paint::Stroke { width, .. } => 2.0 * width.max(0.0) + 1.0,
+    }
+}
+
+/// The box of the points (ends and control points, so the curves are
+/// inside) of `paths`, grown by `pad` pixels; `None` for no points.
+fn bounds(paths: &[SubPath], pad: f32) -> Option<(Point, Point)> {
+    let mut lo = [f32::INFINITY; 2];
+    let mut hi = [f32::NEG_INFINITY; 2];
+    let mut add = |p: Point| {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    };
+    for sp in paths {
+        add(sp.start);
+        for seg in &sp.segs {
+            match *seg {
+                Seg::Line(p) => add(p),
+                Seg::Cubic(c1, c2, p) => [c1, c2, p].into_iter().for_each(&mut add),
+            }
+        }
+    }
+    (lo[0] <= hi[0]).then(|| ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]))
+}
+
+/// The box holding two boxes.
+fn union((a0, a1): (Point, Point), (b0, b1): (Point, Point)) -> (Point, Point) {
+    (
+        [a0[0].min(b0[0]), a0[1].min(b0[1])],
+        [a1[0].max(b1[0]), a1[1].max(b1[1])],
+    )
 }
 
 /// Whether `b` joins a run that `a` (never an even-odd fill) started: the
@@ -586,6 +696,51 @@ mod tests {
         // One off the left edge still covers the pixels to its right.
         let c = coverage(3, 1, &[rect(-5.0, 0.0, 1.5, 1.0)]);
         assert_eq!(c, [1.0, 0.5, 0.0]);
+    }
+
+    #[test]
+    fn a_window_on_a_path_gives_the_same_coverage_to_the_bit() {
+        let (w, h) = (40, 30);
+        // Shapes inside the canvas, across each of its edges, a thin
+        // diagonal sliver, a curve, and one wholly off the canvas.
+        let shapes = [
+            vec![rect(3.3, 4.6, 9.1, 8.2)],
+            vec![rect(-5.5, 10.2, 4.7, 14.9)],
+            vec![rect(35.2, -3.1, 46.0, 2.5)],
+            vec![rect(12.0, 27.5, 20.5, 33.0)],
+            vec![
+                SubPath::from_points(&[[5.2, 25.1], [33.7, 3.4], [34.4, 4.2], [6.1, 25.8]], true)
+                    .unwrap(),
+            ],
+            vec![SubPath {
+                start: [20.0, 10.0],
+                segs: vec![
+                    Seg::Cubic([30.0, 2.0], [38.0, 20.0], [22.0, 24.0]),
+                    Seg::Line([18.5, 16.25]),
+                ],
+                closed: true,
+            }],
+            vec![rect(50.0, 40.0, 60.0, 45.0)],
+        ];
+        // One accumulator for all, windowed in turn, as frames reuse it.
+        let mut cov = Coverage::new(w, h);
+        for paths in &shapes {
+            let whole = coverage(w, h, paths);
+            cov.window(bounds(paths, 0.0));
+            paths.iter().for_each(|p| cov.sub_path(p));
+            let mut windowed = vec![0.0f32; w * h];
+            cov.resolve(FillRule::Winding, |i, c| windowed[i] = c);
+            let bits = |v: &[f32]| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&windowed), bits(&whole), "{paths:?}");
+        }
+        // Back to the whole canvas, and the accumulator was left clean.
+        cov.window(None);
+        assert!(cov.acc.iter().all(|&a| a == 0.0));
+        let all: Vec<SubPath> = shapes.concat();
+        all.iter().for_each(|p| cov.sub_path(p));
+        let mut whole = vec![0.0f32; w * h];
+        cov.resolve(FillRule::Winding, |i, c| whole[i] = c);
+        assert_eq!(whole, coverage(w, h, &all));
     }
 
     #[test]
