@@ -54,11 +54,26 @@ pub struct Coverage {
     acc: Vec<f32>,
     /// The window's rows touched since the last resolve, `lo..hi`.
     rows: (usize, usize),
-    /// Per window row, the window's columns touched since the last resolve,
-    /// `lo..hi`: past the last, a row's running sum is its closed outlines'
-    /// total, zero. Per row, so a long diagonal line resolves the cells
-    /// along it and not the box it spans.
-    cols: Vec<(u32, u32)>,
+    /// Per window row, the blocks of `1 << shift` columns touched since the
+    /// last resolve, one bit each. Between them a row's running sum stays
+    /// as it is, so a resolve adds up only these cells and paints the gaps
+    /// at one coverage: a long diagonal line resolves the cells along it,
+    /// not the box it spans, and a run of strokes spread over the canvas
+    /// the cells its strokes cross. Past the last, the sum is the closed
+    /// outlines' total, zero.
+    blocks: Vec<u64>,
+    shift: u32,
+}
+
+/// The fewest columns a block of [`Coverage::blocks`] spans, as a power of
+/// two: a cache line of cells.
+const BLOCK_SHIFT: u32 = 4;
+
+/// The shift of the blocks for a window `ww` columns wide: 64 blocks or
+/// fewer, each at least `1 << BLOCK_SHIFT` columns.
+fn block_shift(ww: usize) -> u32 {
+    let per_block = ww.div_ceil(64).max(1 << BLOCK_SHIFT);
+    per_block.next_power_of_two().trailing_zeros()
 }
 
 impl Coverage {
@@ -73,7 +88,8 @@ impl Coverage {
             wh: h,
             acc: vec![0.0; w * h],
             rows: (h, 0),
-            cols: vec![(w as u32, 0); h],
+            blocks: vec![0; h],
+            shift: block_shift(w),
         }
     }
 
@@ -108,7 +124,7 @@ impl Coverage {
         (self.x0, self.y0) = (x0, y0);
         (self.ww, self.wh) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
         self.rows = (self.wh, 0);
-        self.cols[..self.wh].fill((self.ww as u32, 0));
+        self.shift = block_shift(self.ww);
     }
 
     /// Adds the edge from `a` to `b` (pixels; any part outside the canvas
@@ -177,8 +193,9 @@ impl Coverage {
         let lo = (first.clamp(left, right - 1.0) - left) as u32;
         let hi = ((floor(r) + 2.0).clamp(left + 1.0, right) - left) as u32;
         let wrow = row - self.y0;
-        let span = &mut self.cols[wrow];
-        *span = (span.0.min(lo), span.1.max(hi));
+        // Blocks lo >> shift ..= (hi - 1) >> shift; the last is below 64.
+        let (a, b) = (lo >> self.shift, (hi - 1) >> self.shift);
+        self.blocks[wrow] |= (u64::MAX >> (63 - b)) & (u64::MAX << a);
         let base = wrow * self.ww;
         if r <= first + 1.0 {
             self.cell(base, first, 0.5 * (l + r), d);
@@ -335,23 +352,37 @@ impl Coverage {
     /// FreeType's grey rasterizer resolves it: exact wherever one edge
     /// crosses a pixel. Cost: O(the span of pixels touched in each row).
     pub fn resolve(&mut self, rule: FillRule, mut f: impl FnMut(usize, f32)) {
+        let coverage = |sum: f32| match rule {
+            FillRule::Winding => sum.abs().min(1.0),
+            FillRule::EvenOdd => even_odd(sum),
+        };
         let (lo, hi) = self.rows;
+        let block = 1usize << self.shift;
         for row in lo..hi.min(self.wh) {
-            let (left, right) = std::mem::replace(&mut self.cols[row], (self.ww as u32, 0));
-            let start = row * self.ww + left as usize;
-            let cells = &mut self.acc[start..row * self.ww + right.max(left) as usize];
-            let pixel = (self.y0 + row) * self.w + self.x0 + left as usize;
+            let mut bits = std::mem::take(&mut self.blocks[row]);
+            let cells = &mut self.acc[row * self.ww..(row + 1) * self.ww];
+            let pixel = (self.y0 + row) * self.w + self.x0;
             let mut sum = 0.0f32;
-            for (x, a) in cells.iter_mut().enumerate() {
-                sum += *a;
-                *a = 0.0;
-                let c = match rule {
-                    FillRule::Winding => sum.abs().min(1.0),
-                    FillRule::EvenOdd => even_odd(sum),
-                };
+            let mut x = 0;
+            while bits != 0 {
+                let start = (bits.trailing_zeros() as usize) << self.shift;
+                bits &= bits - 1;
+                // Untouched cells hold zero: the coverage of the gap is
+                // that of the sum so far, for every pixel of it.
+                let c = coverage(sum);
                 if c > EPSILON {
-                    f(pixel + x, c);
+                    (x..start).for_each(|i| f(pixel + i, c));
                 }
+                let end = (start + block).min(self.ww);
+                for (i, a) in cells[start..end].iter_mut().enumerate() {
+                    sum += *a;
+                    *a = 0.0;
+                    let c = coverage(sum);
+                    if c > EPSILON {
+                        f(pixel + start + i, c);
+                    }
+                }
+                x = end;
             }
         }
         self.rows = (self.wh, 0);
