@@ -118,6 +118,58 @@ fn last_frame(svg: &str) -> String {
     out
 }
 
+/// Each animated `d` of an animated SVG: its base value and its keyframes.
+fn animated_paths(svg: &str) -> Vec<(&str, Vec<&str>)> {
+    let mut out = Vec::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find("<animate attributeName=\"d\"") {
+        let (before, after) = rest.split_at(i);
+        let tag = &before[before.rfind("<path ").unwrap()..];
+        let anim = &after[..after.find("/>").unwrap()];
+        let keys = if anim.contains(" to=\"") {
+            vec![between(anim, " to=\"", "\"")]
+        } else {
+            between(anim, "values=\"", "\"").split(';').collect()
+        };
+        out.push((between(tag, " d=\"", "\""), keys));
+        rest = &after[anim.len()..];
+    }
+    out
+}
+
+/// Path data's structure, which SMIL needs the same at every keyframe to
+/// interpolate it: its command letters, and a `#` for every number.
+fn path_structure(d: &str) -> String {
+    let mut out = String::new();
+    // Whether a number is being read, and whether it has its point yet.
+    let (mut in_number, mut has_point) = (false, false);
+    for c in d.chars() {
+        if c.is_ascii_digit() || c == '.' {
+            // A second point starts another number (`.5.5` is two).
+            if !in_number || (c == '.' && has_point) {
+                out.push('#');
+                has_point = false;
+            }
+            in_number = true;
+            has_point |= c == '.';
+        } else {
+            // A letter, a sign or a separator ends a number.
+            if c.is_ascii_alphabetic() {
+                out.push(c);
+            }
+            in_number = false;
+        }
+    }
+    out
+}
+
+#[test]
+fn path_structure_counts_numbers_however_they_are_separated() {
+    assert_eq!(path_structure("m1 2c.5.5-1-2 3 4z"), "m##c######z");
+    assert_eq!(path_structure("c5.5 6-7.25.5 0 0"), "c######");
+    assert_eq!(path_structure("m10-20l.1.2"), "m##l##");
+}
+
 fn between<'a>(s: &'a str, a: &str, b: &str) -> &'a str {
     let i = s.find(a).unwrap() + a.len();
     &s[i..i + s[i..].find(b).unwrap()]
@@ -158,6 +210,15 @@ fn animated_svg_starts_at_a_and_ends_at_b() {
         ]);
         let text = std::fs::read_to_string(&anim).unwrap();
         assert!(text.contains("<animate") && text.contains("attributeName=\"d\""));
+        // Every keyframe of a path has its base's structure: else SMIL
+        // jumps between them instead of moving the strokes.
+        let paths = animated_paths(&text);
+        assert!(!paths.is_empty());
+        for (base, keys) in paths {
+            for key in keys {
+                assert_eq!(path_structure(key), path_structure(base), "{style}");
+            }
+        }
         assert!(
             text.contains("repeatCount=\"indefinite\"") && text.contains("dur=\"2s\""),
             "k 60 at 30 fps"

@@ -148,25 +148,20 @@ fn tapered_outline(
     let right: Vec<Cubic> = (0..n).rev().map(|k| side(k, -1.0)).collect();
     segs.extend(left.iter().map(|c| Seg::Cubic(c.p1, c.p2, c.p3)));
     let last = &cubics[n - 1];
-    let end = |p: Point, nn: Point, h: f32, segs: &mut Vec<Seg>, free: bool, to: Point| {
-        if free {
-            segs.push(Seg::Line(to));
-        } else {
-            round_cap(p, nn, h, segs);
-        }
-    };
-    end(
-        last.p3,
-        normals[n],
-        halves[n - 1][3],
-        &mut segs,
-        free[1],
-        right[0].p3,
-    );
+    // The end's cap: flat (a line across) where the end is free, else round.
+    if free[1] {
+        segs.push(Seg::Line(right[0].p3));
+    } else {
+        round_cap(last.p3, normals[n], halves[n - 1][3], &mut segs);
+    }
     segs.extend(right.iter().map(|c| Seg::Cubic(c.p2, c.p1, c.p0)));
-    let first = &cubics[0];
-    let back = [-normals[0][0], -normals[0][1]];
-    end(first.p0, back, halves[0][0], &mut segs, free[0], left[0].p0);
+    // A free start's flat cap is the line back to `start`, which the
+    // close draws: written out, it would be one more command per outline
+    // in every keyframe.
+    if !free[0] {
+        let back = [-normals[0][0], -normals[0][1]];
+        round_cap(cubics[0].p0, back, halves[0][0], &mut segs);
+    }
     Some(SubPath {
         start: left[0].p0,
         segs,
@@ -999,11 +994,13 @@ mod tests {
         // The open stroke's outline is 3 px wide in the middle and a hair
         // at its ends. Its on-curve points run out along one side (start,
         // one per break), across the end, and back along the other, so
-        // break k's two sides are points k and 2n + 1 - k.
+        // break k's two sides are points k and 2n + 1 - k; the close draws
+        // the start's cap.
         let pts = ends(&items[0].paths[0]);
         let n = s.strokes[0].fit.segments.len();
         assert!(n >= 3, "the wave needs several segments");
-        assert_eq!(pts.len(), 2 * n + 3);
+        assert_eq!(pts.len(), 2 * n + 2);
+        assert!(items[0].paths[0].closed);
         let w: Vec<f32> = (0..=n).map(|k| dist(pts[k], pts[2 * n + 1 - k])).collect();
         assert!(
             close(w[0], 3.0 * 0.08, 1e-3) && close(w[n], 3.0 * 0.08, 1e-3),
