@@ -22,9 +22,9 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 /// Ink is luma below this, as in `quality.py`.
 const INK_BELOW: u8 = 128;
 
-/// Today's values per sample (line-drawing, as last measured: when the
-/// line layer first read the lips by their redness and drew step edges on
-/// the edge), from which the bounds are
+/// Today's values per sample (line-drawing, as last measured: when a
+/// small face was first fitted proportionally finer and the default
+/// tolerance became 0.9 px), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -38,23 +38,23 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.707,
-        groups: [0.781, 0.650, 0.725, 0.769, 0.611],
-        specks: 3,
-        ink: 0.208,
+        features: 0.743,
+        groups: [0.781, 0.700, 0.800, 0.769, 0.667],
+        specks: 1,
+        ink: 0.224,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.791,
-        groups: [0.969, 0.750, 0.900, 0.615, 0.722],
+        features: 0.800,
+        groups: [0.938, 0.750, 0.900, 0.692, 0.722],
         // The freckles, drawn as dots, are most of these.
-        specks: 29,
+        specks: 28,
         ink: 0.100,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.766,
-        groups: [0.938, 0.650, 0.750, 0.769, 0.722],
+        features: 0.760,
+        groups: [0.906, 0.650, 0.750, 0.769, 0.722],
         specks: 11,
         ink: 0.198,
     },
@@ -62,22 +62,22 @@ const TODAY: [Today; 6] = [
         photo: "woman_crying.png",
         features: 0.720,
         groups: [0.875, 0.750, 0.850, 0.846, 0.278],
-        specks: 3,
-        ink: 0.108,
+        specks: 6,
+        ink: 0.107,
     },
     Today {
         photo: "woman_sad.png",
         features: 0.794,
         groups: [0.906, 0.650, 0.950, 0.769, 0.694],
-        specks: 2,
-        ink: 0.107,
+        specks: 1,
+        ink: 0.105,
     },
     Today {
         photo: "woman_smile.png",
         features: 0.708,
         groups: [0.719, 0.850, 0.750, 0.692, 0.528],
-        specks: 11,
-        ink: 0.133,
+        specks: 16,
+        ink: 0.131,
     },
 ];
 

@@ -579,16 +579,20 @@ pub fn style_portrait(scene: &Scene, style: &Style) -> Drawing {
 ///   is laid ([`super::hatch::Tone::hatch_scale`]). A portrait of a
 ///   4000-px photo is then the portrait of a 1000-px one, enlarged, not
 ///   the same drawing in hairlines.
-/// - on a smaller face, for a style that hatches, the line and stroke
-///   widths times `f` but never below [`MIN_WIDTH`] (or the style's own
-///   width, if thinner): an outline drawn with the pen of a large face
-///   would cover a small one in ink that tells nothing of its tone. Other
-///   styles keep their widths there, which stay legible on a small face.
+/// - on a smaller face, the fit's tolerance times `f` too: the corners of
+///   eyes, lids and nostrils of a face 100 px wide are a few pixels, and a
+///   fit as loose as on a large face would straighten them (the smallest
+///   of the samples' faces drew 0.036 less of its features). For a
+///   style that hatches, the line and stroke widths times `f` but never
+///   below [`MIN_WIDTH`] (or the style's own width, if thinner): an outline
+///   drawn with the pen of a large face would cover a small one in ink that
+///   tells nothing of its tone. Other styles keep their widths there, which
+///   stay legible on a small face.
 ///
 /// `None` when the style is drawn as written. Cost: a copy of the style.
 pub fn pen_for_face(face_width: f32, style: &Style) -> Option<Style> {
     let f = pen_scale(face_width);
-    if !(f > 1.0 || (f < 1.0 && style.hatch.draw)) {
+    if f == 1.0 {
         return None;
     }
     let mut s = style.clone();
@@ -604,10 +608,13 @@ pub fn pen_for_face(face_width: f32, style: &Style) -> Option<Style> {
         s.base.min_area = (s.base.min_area as f32 * f * f).round() as u32;
         s.fit.tolerance *= f;
     } else {
-        let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
-        s.lines.width_min = scale(s.lines.width_min);
-        s.lines.width_max = scale(s.lines.width_max);
-        s.detail.width = scale(s.detail.width);
+        if style.hatch.draw {
+            let scale = |w: f32| (w * f).max(w.min(MIN_WIDTH));
+            s.lines.width_min = scale(s.lines.width_min);
+            s.lines.width_max = scale(s.lines.width_max);
+            s.detail.width = scale(s.detail.width);
+        }
+        s.fit.tolerance *= f;
     }
     Some(s)
 }
@@ -1273,10 +1280,19 @@ mod tests {
             (hatched.detail.width / 2.0).max(MIN_WIDTH)
         );
         assert!(small.lines.width_max < hatched.lines.width_max);
-        assert_eq!(small.fit.tolerance, hatched.fit.tolerance);
+        // Every style fits a small face proportionally finer.
+        assert_eq!(small.fit.tolerance, hatched.fit.tolerance / 2.0);
         // A style that does not hatch keeps its widths on a small face.
         let lines = crate::style::builtin("line-drawing").unwrap();
-        assert!(pen_for_face(PEN_FACE / 2.0, &lines).is_none());
+        let small = pen_for_face(PEN_FACE / 2.0, &lines).unwrap();
+        assert_eq!(small.fit.tolerance, lines.fit.tolerance / 2.0);
+        assert_eq!(
+            Style {
+                fit: lines.fit,
+                ..small
+            },
+            lines
+        );
         // A face three times the reference: every size of the pen tripled,
         // the smallest region nine times, whatever the style.
         for style in [&hatched, &lines] {

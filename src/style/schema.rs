@@ -509,7 +509,7 @@ impl Default for Style {
                 seed: 1,
             },
             fit: FitStyle {
-                tolerance: 0.75,
+                tolerance: 0.9,
                 corner_angle: 60.0,
             },
         }
