@@ -180,8 +180,8 @@ impl Coverage {
     /// The part of an edge within one row (of the canvas), from `xa` to
     /// `xb`, of signed height `d`: shared among the columns it crosses in
     /// proportion to its run through each (it is straight). The row's
-    /// touched span is widened once here, not per cell: a flattened curve is
-    /// mostly pieces within one or two cells.
+    /// touched blocks are marked once here, not per cell: a flattened curve
+    /// is mostly pieces within one or two cells.
     #[inline]
     fn row_piece(&mut self, row: usize, xa: f32, xb: f32, d: f32) {
         let (l, r) = if xa < xb { (xa, xb) } else { (xb, xa) };
@@ -566,12 +566,14 @@ pub fn render_frame<S: Surface>(drawing: &Drawing, surface: &mut S, cov: &mut Co
 }
 
 /// How far an item's ink may reach past its paths' points, pixels: a fill
-/// lies within their hull; a stroke's outline reaches half its width out,
-/// a miter join up to the miter limit (tiny-skia's 4) times that.
+/// lies within their hull, and its flattened polygon strays past that by
+/// less than [`TOLERANCE`] (a vertex moves out by at most a ninth of it,
+/// see [`Coverage::cubic`]); a stroke's outline reaches half its width
+/// out, a miter join up to the miter limit (tiny-skia's 4) times that.
 fn reach(item: &Item) -> f32 {
     match item.paint {
-        Paint::Fill { .. } => 0.0,
-        Paint::Stroke { width, .. } => 2.0 * width.max(0.0) + 1.0,
+        Paint::Fill { .. } => TOLERANCE,
+        Paint::Stroke { width, .. } => 2.0 * width.max(0.0) + 1.0 + TOLERANCE,
     }
 }
 
@@ -757,7 +759,7 @@ mod tests {
         let mut cov = Coverage::new(w, h);
         for paths in &shapes {
             let whole = coverage(w, h, paths);
-            cov.window(bounds(paths, 0.0));
+            cov.window(bounds(paths, TOLERANCE));
             paths.iter().for_each(|p| cov.sub_path(p));
             let mut windowed = vec![0.0f32; w * h];
             cov.resolve(FillRule::Winding, |i, c| windowed[i] = c);
