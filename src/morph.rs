@@ -316,30 +316,20 @@ pub fn frame_bilevel_into(c: &Correspondences, t: f32, out: &mut Bitmap) {
 }
 
 /// Frame `i` of `k` as ink coverage (0 = paper, 1 = full ink): each point is
-/// splatted bilinearly onto its four surrounding pixels, coverage adds up and
-/// saturates at 1. A point on a pixel gives that pixel exactly 1, so frame 0
-/// is exactly A's indicator and frame `k` exactly B's. Infallible like
-/// [`frame_points`]. Cost: O(|L| + pixels).
+/// splatted bilinearly onto its four surrounding pixels ([`splat_grey`]),
+/// coverage adds up and saturates at 1. A point on a pixel gives that pixel
+/// exactly 1, so frame 0 is exactly A's indicator and frame `k` exactly B's.
+/// Infallible like [`frame_points`]. Cost: O(|L| + pixels), and a scratch of
+/// two bytes per pixel (an animation splats into its own, reused).
 pub fn frame_grey(c: &Correspondences, i: usize, k: usize) -> GrayF {
-    let mut out = GrayF::new(c.width as usize, c.height as usize);
-    frame_grey_into(c, lenient_t(i, k), &mut out);
-    out
-}
-
-/// Draws the morph at parameter `t` (as in [`frame_points_at`]) as ink
-/// coverage into `out`, reusing its buffer like [`frame_bilevel_into`]:
-/// [`splat_grey`] into a scratch it allocates, read out as 0..=1.
-/// Cost: O(|L| + pixels), the scratch two bytes per pixel.
-pub fn frame_grey_into(c: &Correspondences, t: f32, out: &mut GrayF) {
     let (w, h) = (c.width as usize, c.height as usize);
-    if (out.width(), out.height()) != (w, h) {
-        *out = GrayF::new(w, h);
-    }
     let mut acc = vec![0u16; w * h];
-    splat_grey(c, t, &mut acc);
+    splat_grey(c, lenient_t(i, k), &mut acc);
+    let mut out = GrayF::new(w, h);
     for (v, &a) in out.as_mut_slice().iter_mut().zip(&acc) {
         *v = (a as f32 / GREY_ONE as f32).min(1.0);
     }
+    out
 }
 
 /// One point's ink in the fixed-point coverage of [`splat_grey`]: a pixel
@@ -667,9 +657,12 @@ mod tests {
             let _ = frame_bilevel(&bad, i, 4);
             let _ = frame_grey(&bad, i, 4);
         }
-        let mut g = GrayF::new(1, 1);
-        frame_grey_into(&c, f32::NAN, &mut g);
-        assert_eq!((g.width(), g.height()), (5, 5));
+        // A NaN parameter is the start.
+        let (mut nan, mut start) = (vec![0u16; 25], vec![0u16; 25]);
+        splat_grey(&c, f32::NAN, &mut nan);
+        splat_grey(&c, 0.0, &mut start);
+        assert!(start.iter().any(|&v| v > 0));
+        assert_eq!(nan, start);
         let mut bm = Bitmap::new(0, 0);
         frame_bilevel_into(&c, 7.0, &mut bm);
         assert_eq!(bm, b);
