@@ -22,9 +22,8 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 /// Ink is luma below this, as in `quality.py`.
 const INK_BELOW: u8 = 128;
 
-/// Today's values per sample (line-drawing, as last measured: when a
-/// small face was first fitted proportionally finer and the default
-/// tolerance became 0.9 px), from which the bounds are
+/// Today's values per sample (line-drawing, as last measured: when the
+/// shadows between teeth were first filled), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -38,10 +37,10 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.743,
-        groups: [0.781, 0.700, 0.800, 0.769, 0.667],
+        features: 0.748,
+        groups: [0.781, 0.700, 0.825, 0.769, 0.667],
         specks: 1,
-        ink: 0.224,
+        ink: 0.225,
     },
     Today {
         photo: "freckles.jpg",
@@ -53,10 +52,10 @@ const TODAY: [Today; 6] = [
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.760,
-        groups: [0.906, 0.650, 0.750, 0.769, 0.722],
+        features: 0.765,
+        groups: [0.906, 0.650, 0.775, 0.769, 0.722],
         specks: 11,
-        ink: 0.198,
+        ink: 0.196,
     },
     Today {
         photo: "woman_crying.png",
@@ -77,7 +76,7 @@ const TODAY: [Today; 6] = [
         features: 0.708,
         groups: [0.719, 0.850, 0.750, 0.692, 0.528],
         specks: 16,
-        ink: 0.131,
+        ink: 0.129,
     },
 ];
 

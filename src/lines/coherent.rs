@@ -34,6 +34,7 @@ use super::bezier::Point;
 use super::join::join_through;
 use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
+use super::teeth::teeth_filled;
 use super::track::{chain_length, track};
 use super::zones::{mouth_zone, nose_zone};
 use crate::face::Rect;
@@ -168,9 +169,11 @@ pub fn line_layer(
     params: &LineParams,
 ) -> LineLayer {
     let face_width = face.w as f32;
-    let toned = red
-        .zip(mouth_zone(face, eyes))
-        .and_then(|(red, zone)| lip_toned(luma, red, &zone, params.lip_contrast, face_width));
+    let mouth = red.zip(mouth_zone(face, eyes));
+    let filled = mouth.and_then(|(red, zone)| teeth_filled(luma, red, &zone, face_width));
+    let luma = filled.as_ref().unwrap_or(luma);
+    let toned =
+        mouth.and_then(|(red, zone)| lip_toned(luma, red, &zone, params.lip_contrast, face_width));
     let luma = toned.as_ref().unwrap_or(luma);
     let (w, h) = luma.dimensions();
     if w == 0 || h == 0 {

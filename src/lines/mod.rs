@@ -7,6 +7,7 @@ pub mod flrec;
 pub mod join;
 pub mod lips;
 pub mod outline;
+pub mod teeth;
 pub mod track;
 pub mod zones;
 
