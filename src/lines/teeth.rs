@@ -55,43 +55,53 @@ pub fn teeth_filled(
     if zw < 3 || zh < 3 {
         return None;
     }
-    let at = |img: &GrayImage, x: usize, y: usize| img.get_pixel(x0 + x as u32, y0 + y as u32).0[0];
-    let weight = |x: usize, y: usize| {
-        zone.weight(
-            (x0 as usize + x) as f32 + 0.5,
-            (y0 as usize + y) as f32 + 0.5,
-        )
+    // The zone's pixels of a plane, row by row.
+    let cut = |img: &GrayImage| -> Vec<u8> {
+        img.rows()
+            .skip(y0 as usize)
+            .take(zh)
+            .flat_map(|row| row.skip(x0 as usize).take(zw).map(|p| p.0[0]))
+            .collect()
     };
-    let median = |img: &GrayImage| {
-        let mut v: Vec<u8> = (0..zh)
-            .flat_map(|y| (0..zw).map(move |x| (x, y)))
-            .filter(|&(x, y)| weight(x, y) > 0.0)
-            .map(|(x, y)| at(img, x, y))
+    let (plane, redness) = (cut(luma), cut(red));
+    let weights: Vec<f32> = (0..zh)
+        .flat_map(|y| (0..zw).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            zone.weight(
+                (x0 as usize + x) as f32 + 0.5,
+                (y0 as usize + y) as f32 + 0.5,
+            )
+        })
+        .collect();
+    let median = |values: &[u8]| {
+        let mut v: Vec<u8> = values
+            .iter()
+            .zip(&weights)
+            .filter(|(_, &m)| m > 0.0)
+            .map(|(&v, _)| v)
             .collect();
         let n = v.len();
         (n > 0).then(|| *v.select_nth_unstable(n / 2).1 as f32)
     };
-    let (skin, skin_red) = (median(luma)?, median(red)?);
-    let plane: Vec<u8> = (0..zh)
-        .flat_map(|y| (0..zw).map(move |x| (x, y)))
-        .map(|(x, y)| at(luma, x, y))
-        .collect();
+    let (skin, skin_red) = (median(&plane)?, median(&redness)?);
     let r = ((RADIUS * face_width).round() as usize).max(1);
     let closed = closing(&plane, zw, zh, r);
     let mut out: Option<GrayImage> = None;
-    for y in 0..zh {
-        for x in 0..zw {
-            let (v, c) = (plane[y * zw + x] as f32, closed[y * zw + x] as f32);
-            let tooth = c >= skin + BRIGHTER
-                && (at(red, x, y) as f32) <= skin_red - PALER
-                && v >= skin - 0.5 * (c - skin);
-            let m = weight(x, y);
-            if tooth && c > v && m > 0.0 {
-                let p = out
-                    .get_or_insert_with(|| luma.clone())
-                    .get_pixel_mut(x0 + x as u32, y0 + y as u32);
-                p.0[0] = (v + m * (c - v)).round().clamp(0.0, 255.0) as u8;
-            }
+    for (i, ((&v, &c), (&red, &m))) in plane
+        .iter()
+        .zip(&closed)
+        .zip(redness.iter().zip(&weights))
+        .enumerate()
+    {
+        let (v, c) = (v as f32, c as f32);
+        let tooth =
+            c >= skin + BRIGHTER && red as f32 <= skin_red - PALER && v >= skin - 0.5 * (c - skin);
+        if tooth && c > v && m > 0.0 {
+            let (x, y) = ((i % zw) as u32, (i / zw) as u32);
+            let p = out
+                .get_or_insert_with(|| luma.clone())
+                .get_pixel_mut(x0 + x, y0 + y);
+            p.0[0] = (v + m * (c - v)).round().clamp(0.0, 255.0) as u8;
         }
     }
     out
@@ -106,22 +116,23 @@ fn closing(plane: &[u8], w: usize, h: usize, r: usize) -> Vec<u8> {
     filter(&dilated, w, h, r, u8::min)
 }
 
-/// `pick` (max or min) over a square of half-side `r`, separably: rows,
-/// then columns.
-fn filter(plane: &[u8], w: usize, h: usize, r: usize, pick: fn(u8, u8) -> u8) -> Vec<u8> {
+/// `pick` (max or min) over a square of half-side `r`, separably: along
+/// each row, then across rows a whole row at a time (which the compiler
+/// vectorises).
+fn filter(plane: &[u8], w: usize, h: usize, r: usize, pick: impl Fn(u8, u8) -> u8) -> Vec<u8> {
     let mut rows = vec![0u8; w * h];
-    for y in 0..h {
-        let row = &plane[y * w..(y + 1) * w];
-        for x in 0..w {
+    for (src, dst) in plane.chunks_exact(w).zip(rows.chunks_exact_mut(w)) {
+        for (x, d) in dst.iter_mut().enumerate() {
             let (a, b) = (x.saturating_sub(r), (x + r + 1).min(w));
-            rows[y * w + x] = row[a..b].iter().copied().reduce(pick).unwrap_or(row[x]);
+            *d = src[a..b].iter().fold(src[x], |m, &v| pick(m, v));
         }
     }
     let mut out = vec![0u8; w * h];
-    for x in 0..w {
-        for y in 0..h {
-            let (a, b) = (y.saturating_sub(r), (y + r + 1).min(h));
-            out[y * w + x] = (a..b).map(|yy| rows[yy * w + x]).reduce(pick).unwrap_or(0);
+    for (y, dst) in out.chunks_exact_mut(w).enumerate() {
+        let (a, b) = (y.saturating_sub(r), (y + r + 1).min(h));
+        dst.copy_from_slice(&rows[a * w..(a + 1) * w]);
+        for src in rows[(a + 1) * w..b * w].chunks_exact(w) {
+            dst.iter_mut().zip(src).for_each(|(d, &v)| *d = pick(*d, v));
         }
     }
     out
