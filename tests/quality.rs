@@ -23,7 +23,7 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// shadows between teeth were first filled), from which the bounds are
+/// brows were first filled in), from which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -40,43 +40,43 @@ const TODAY: [Today; 6] = [
         features: 0.748,
         groups: [0.781, 0.700, 0.825, 0.769, 0.667],
         specks: 1,
-        ink: 0.225,
+        ink: 0.223,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.800,
-        groups: [0.938, 0.750, 0.900, 0.692, 0.722],
+        features: 0.810,
+        groups: [0.938, 0.800, 0.900, 0.692, 0.722],
         // The freckles, drawn as dots, are most of these.
         specks: 28,
-        ink: 0.100,
+        ink: 0.102,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.765,
-        groups: [0.906, 0.650, 0.775, 0.769, 0.722],
+        features: 0.785,
+        groups: [0.906, 0.750, 0.775, 0.769, 0.722],
         specks: 11,
-        ink: 0.196,
+        ink: 0.205,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.720,
-        groups: [0.875, 0.750, 0.850, 0.846, 0.278],
+        features: 0.730,
+        groups: [0.875, 0.800, 0.850, 0.846, 0.278],
         specks: 6,
-        ink: 0.107,
+        ink: 0.115,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.794,
-        groups: [0.906, 0.650, 0.950, 0.769, 0.694],
+        features: 0.818,
+        groups: [0.906, 0.800, 0.950, 0.769, 0.667],
         specks: 1,
-        ink: 0.105,
+        ink: 0.117,
     },
     Today {
         photo: "woman_smile.png",
         features: 0.708,
         groups: [0.719, 0.850, 0.750, 0.692, 0.528],
         specks: 16,
-        ink: 0.129,
+        ink: 0.131,
     },
 ];
 

@@ -18,8 +18,9 @@
 //! and nostrils are soft shading edges, is filtered with a lower contrast
 //! floor ([`LineParams::nose_rho`] in [`super::zones::nose_zone`]).
 //! Pinholes in the ink are filled ([`HOLE_SIDE`]), and it is split into
-//! solid areas (deeper than [`LineParams::solid_radius`] from paper: brows,
-//! lash lines, dark hair) and thin lines, which are thinned and tracked;
+//! solid areas (deeper than [`LineParams::solid_radius`] from paper, or
+//! [`LineParams::brow_radius`] in the brows: brows, lash lines, dark hair)
+//! and thin lines, which are thinned and tracked;
 //! the tracks are joined through the junctions they cross by good
 //! continuation ([`super::join`]), so a line with a spur is one stroke,
 //! and their staircase is smoothed out ([`destaircased`]). A line along a
@@ -36,7 +37,7 @@ use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
 use super::teeth::teeth_filled;
 use super::track::{chain_length, track};
-use super::zones::{mouth_zone, nose_zone};
+use super::zones::{brow_zones, mouth_zone, nose_zone};
 use crate::face::Rect;
 use crate::raster::dt::feature_transform;
 use crate::raster::edges::gaussian_blur;
@@ -65,6 +66,9 @@ pub struct LineParams {
     pub max_face: f32,
     /// Ink deeper than this many working pixels from paper is a solid area.
     pub solid_radius: f32,
+    /// The same depth in the brows ([`super::zones::brow_zones`]), where a
+    /// thinner band of ink is already a solid brow.
+    pub brow_radius: f32,
     /// Lines shorter than this many working pixels are dropped (specks).
     pub min_length: f32,
     /// Off the face, the least response of a line seed, grey levels.
@@ -108,6 +112,7 @@ impl Default for LineParams {
             passes: 2,
             max_face: 320.0,
             solid_radius: 3.0,
+            brow_radius: 2.0,
             min_length: 4.0,
             background_contrast: 3.0,
             coarse: true,
@@ -280,7 +285,21 @@ pub fn line_layer(
     // A hole of one pixel is a pinhole on any face.
     let hole = (HOLE_SIDE * face_width / unit).powi(2).round().max(2.0);
     ink = fill_small_holes(&ink, hole as usize);
-    let (mut solid, mut thin_ink) = split_ink(&ink, params.solid_radius);
+    // A brow is a band of hair a few pixels wide that the FDoG reads as one
+    // dark band: thinned, it would be one line down its middle, or an
+    // outline round it, where a draughtsman fills it in.
+    let brows = brow_zones(face, eyes);
+    let in_brows = |x: usize, y: usize| {
+        let (px, py) = ((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
+        brows.iter().any(|z| z.weight(px, py) >= 0.5)
+    };
+    let (mut solid, mut thin_ink) = split_ink_by(&ink, |x, y| {
+        if in_brows(x, y) {
+            params.brow_radius.min(params.solid_radius)
+        } else {
+            params.solid_radius
+        }
+    });
     // Small solid pieces (beads along a dark band of hair) draw as the line
     // they are part of; only areas of some size (brows, lash lines) are
     // solid. At least (6 % of the face)². The pupil in each eye window is
@@ -659,16 +678,23 @@ fn smooth(v: &[f32], closed: bool, r: usize) -> Vec<f32> {
 /// that core (its anti-aliased rim stays with it); the rest is lines.
 /// Cost: two exact distance transforms.
 pub fn split_ink(ink: &Bitmap, radius: f32) -> (Bitmap, Bitmap) {
+    split_ink_by(ink, |_, _| radius)
+}
+
+/// [`split_ink`] with the radius read at each pixel: `radius(x, y)`.
+fn split_ink_by(ink: &Bitmap, radius: impl Fn(usize, usize) -> f32) -> (Bitmap, Bitmap) {
     let (w, h) = (ink.width(), ink.height());
-    let r2 = radius * radius;
     let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
     let core = match feature_transform(&paper) {
-        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 > r2),
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| {
+            ink.get(x, y) && ft.dist2(x, y) as f32 > radius(x, y).powi(2)
+        }),
         Err(_) => ink.clone(), // no paper at all: everything is solid
     };
-    let grow2 = (radius + 1.0) * (radius + 1.0);
     let solid = match feature_transform(&core) {
-        Ok(ft) => Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && ft.dist2(x, y) as f32 <= grow2),
+        Ok(ft) => Bitmap::from_fn(w, h, |x, y| {
+            ink.get(x, y) && ft.dist2(x, y) as f32 <= (radius(x, y) + 1.0).powi(2)
+        }),
         Err(_) => Bitmap::new(w, h),
     };
     let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
@@ -756,6 +782,46 @@ mod tests {
         let aside = Rect { x: 0, ..eye };
         let far = line_layer(&img, None, face, &[aside], &LineParams::default());
         assert!(!far.solids.iter().any(in_disc));
+    }
+
+    #[test]
+    fn a_band_over_an_eye_is_a_solid_brow_where_elsewhere_it_is_a_line() {
+        // A soft dark band 50 px long, like a brow, 0.3 of the eyes' distance
+        // (88 px on this 200-px face) above an eye window's centre.
+        let img = GrayImage::from_fn(200, 200, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let band = (-(y - 78.0).powi(2) / (2.0 * SIGMA * SIGMA)).exp()
+                * (25.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
+            image::Luma([(220.0 - 190.0 * band) as u8])
+        });
+        const SIGMA: f32 = 2.5;
+        let face = Rect {
+            x: 0,
+            y: 0,
+            w: 200,
+            h: 200,
+        };
+        let eye = Rect {
+            x: 60,
+            y: 74,
+            w: 80,
+            h: 60,
+        };
+        let on_band = |c: &Contour| c.points.iter().all(|p| (p[1] - 78.0).abs() < 8.0);
+        let brow = line_layer(&img, None, face, &[eye], &LineParams::default());
+        assert!(brow.solids.iter().any(on_band), "{:?}", brow.solids);
+        // With the depth of the rest of the face, it is a line there too.
+        let plain = LineParams {
+            brow_radius: 3.0,
+            ..LineParams::default()
+        };
+        let thin = line_layer(&img, None, face, &[eye], &plain);
+        assert!(!thin.solids.iter().any(on_band), "{:?}", thin.solids);
+        // Below the eye, where no brow is, the same band is a line.
+        let below = Rect { y: 20, ..eye };
+        let line = line_layer(&img, None, face, &[below], &LineParams::default());
+        assert!(!line.solids.iter().any(on_band), "{:?}", line.solids);
+        assert!(line.lines.iter().any(|l| l.length > 40.0));
     }
 
     #[test]

@@ -32,6 +32,32 @@ pub fn mouth_zone(face: Rect, eyes: &[Rect]) -> Option<Zone> {
     below_the_eyes(face, eyes, 0.6, (0.64, 1.45), 0.1)
 }
 
+/// Where the brows are (photo pixels), one zone above each eye window's
+/// centre: 0.45 `d` to each side and from 0.6 to 0.1 `d` above it, with a
+/// soft edge of 0.05 `d` (`d` as for [`nose_zone`]). On the samples' faces
+/// the brows lie from 0.07 to 0.5 `d` above the eyes and reach 0.44 `d`
+/// to either side; a face looking down has them highest. The lash line
+/// below is left out: filled in, it drew a little less of the lids. Placed by each
+/// eye as it is found, so one eye is enough for its brow.
+pub fn brow_zones(face: Rect, eyes: &[Rect]) -> Vec<Zone> {
+    let d = EYE_SPACING * face.w as f32;
+    if d < 1.0 {
+        return Vec::new();
+    }
+    eyes.iter()
+        .map(|e| {
+            let (cx, cy) = (e.x as f32 + e.w as f32 / 2.0, e.y as f32 + e.h as f32 / 2.0);
+            Zone {
+                x0: cx - 0.45 * d,
+                x1: cx + 0.45 * d,
+                y0: cy - 0.6 * d,
+                y1: cy - 0.1 * d,
+                feather: 0.05 * d,
+            }
+        })
+        .collect()
+}
+
 /// The zone `half_width · d` to each side of the midpoint of the two eye
 /// windows' centres and from `depth.0 · d` to `depth.1 · d` below it,
 /// feathered by `feather · d`, with `d` = [`EYE_SPACING`] of the face width.
@@ -147,6 +173,21 @@ pub(crate) fn test_eye(cx: u32, cy: u32) -> Rect {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_eye_has_a_brow_zone_above_it() {
+        let z = brow_zones(TEST_FACE, &[test_eye(215, 110), test_eye(105, 110)]);
+        assert_eq!(z.len(), 2);
+        // d = 110: 49.5 px to each side, from 66 to 11 px above the eye.
+        let (a, b) = (z[0], z[1]);
+        assert_eq!((a.x0, a.x1, a.y0, a.y1), (165.5, 264.5, 44.0, 99.0));
+        assert_eq!(a.weight(215.0, 80.0), 1.0);
+        assert_eq!(a.weight(215.0, 115.0), 0.0, "the eye itself is not brow");
+        assert_eq!(b.weight(105.0, 60.0), 1.0);
+        assert!(brow_zones(TEST_FACE, &[]).is_empty());
+        let no_face = Rect { w: 0, ..TEST_FACE };
+        assert!(brow_zones(no_face, &[test_eye(105, 110)]).is_empty());
+    }
 
     #[test]
     fn the_nose_zone_lies_below_and_between_the_eyes() {
