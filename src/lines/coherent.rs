@@ -788,13 +788,13 @@ mod tests {
     fn a_band_over_an_eye_is_a_solid_brow_where_elsewhere_it_is_a_line() {
         // A soft dark band 50 px long, like a brow, 0.3 of the eyes' distance
         // (88 px on this 200-px face) above an eye window's centre.
+        const SIGMA: f32 = 2.5;
         let img = GrayImage::from_fn(200, 200, |x, y| {
             let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
             let band = (-(y - 78.0).powi(2) / (2.0 * SIGMA * SIGMA)).exp()
                 * (25.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
             image::Luma([(220.0 - 190.0 * band) as u8])
         });
-        const SIGMA: f32 = 2.5;
         let face = Rect {
             x: 0,
             y: 0,
