@@ -95,6 +95,18 @@ pub const FACE_MARGIN: f32 = 0.25;
 /// would blur an eye's lids into one blob.
 pub const MIN_FACE: f32 = 150.0;
 
+/// Holes in the ink of a brow zone of fewer than (this fraction of the
+/// face width)² pixels are filled when they are dark ([`DARK_HOLE`]): the
+/// middle of a brow between its two drawn edges, which is smaller than
+/// the brow (about a third of the face long and a twentieth high); the
+/// samples' are 40 to 100 px on faces of 270 px, against 1,050 here.
+pub const BROW_HOLE_SIDE: f32 = 0.12;
+
+/// How much darker than the brow zone's median (a fraction of the luma's
+/// range, 20 grey levels) a hole must be to be a brow's middle and not the
+/// skin between two lines.
+pub const DARK_HOLE: f32 = 0.08;
+
 /// The most a small face is enlarged for the line layer.
 pub const MAX_ENLARGE: f32 = 2.0;
 
@@ -286,9 +298,16 @@ pub fn line_layer(
     let hole = (HOLE_SIDE * face_width / unit).powi(2).round().max(2.0);
     ink = fill_small_holes(&ink, hole as usize);
     // A brow is a band of hair a few pixels wide that the FDoG reads as one
-    // dark band: thinned, it would be one line down its middle, or an
-    // outline round it, where a draughtsman fills it in.
+    // dark band, or as its two edges: thinned, it would be one line down
+    // its middle, or an outline round it, where a draughtsman fills it in.
+    // Its middle between two edges is filled first, then the band is solid
+    // from a smaller depth than elsewhere.
     let brows = brow_zones(face, eyes);
+    let brow_hole = (BROW_HOLE_SIDE * face_width / unit).powi(2) as usize;
+    for z in &brows {
+        let rect = [z.x0 / unit, z.y0 / unit, z.x1 / unit, z.y1 / unit];
+        fill_dark_holes(&mut ink, &work, rect, brow_hole);
+    }
     let in_brows = |x: usize, y: usize| {
         let (px, py) = ((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
         brows.iter().any(|z| z.weight(px, py) >= 0.5)
@@ -484,6 +503,61 @@ fn add_far(
             for (x, y) in piece {
                 ink.set(x, y, true);
                 strength.set(x, y, value.get(x, y));
+            }
+        }
+    }
+}
+
+/// Holes in `ink` inside `rect` (working pixels, `[x0, y0, x1, y1]`) that
+/// are darker than the rectangle's median in `work` (luma, 0..1) by
+/// [`DARK_HOLE`] on average, and of fewer than `max_area` pixels, made ink: the dark middle
+/// of a brow whose two edges the FDoG drew. A hole is 4-connected paper
+/// that does not reach the rectangle's edge; paper there is skin as often
+/// as not. Cost: O(rectangle pixels).
+fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usize) {
+    let clip = |v: f32, n: usize| (v.max(0.0) as usize).min(n);
+    let (x0, x1) = (clip(rect[0], ink.width()), clip(rect[2], ink.width()));
+    let (y0, y1) = (clip(rect[1], ink.height()), clip(rect[3], ink.height()));
+    if x1 < x0 + 3 || y1 < y0 + 3 {
+        return;
+    }
+    let mut luma: Vec<f32> = (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .map(|(x, y)| work.get(x, y))
+        .collect();
+    let n = luma.len();
+    let median = *luma.select_nth_unstable_by(n / 2, f32::total_cmp).1;
+    let mut seen = Bitmap::new(x1 - x0, y1 - y0);
+    for sy in y0..y1 {
+        for sx in x0..x1 {
+            if ink.get(sx, sy) || seen.get(sx - x0, sy - y0) {
+                continue;
+            }
+            seen.set(sx - x0, sy - y0, true);
+            let (mut hole, mut stack, mut open) = (Vec::new(), vec![(sx, sy)], false);
+            while let Some((x, y)) = stack.pop() {
+                hole.push((x, y));
+                open |= x == x0 || y == y0 || x + 1 == x1 || y + 1 == y1;
+                let near = [
+                    (x.wrapping_sub(1), y),
+                    (x + 1, y),
+                    (x, y.wrapping_sub(1)),
+                    (x, y + 1),
+                ];
+                for (nx, ny) in near {
+                    if (x0..x1).contains(&nx)
+                        && (y0..y1).contains(&ny)
+                        && !ink.get(nx, ny)
+                        && !seen.get(nx - x0, ny - y0)
+                    {
+                        seen.set(nx - x0, ny - y0, true);
+                        stack.push((nx, ny));
+                    }
+                }
+            }
+            let mean = hole.iter().map(|&(x, y)| work.get(x, y)).sum::<f32>() / hole.len() as f32;
+            if !open && hole.len() < max_area && mean < median - DARK_HOLE {
+                hole.into_iter().for_each(|(x, y)| ink.set(x, y, true));
             }
         }
     }
@@ -822,6 +896,49 @@ mod tests {
         let line = line_layer(&img, None, face, &[below], &LineParams::default());
         assert!(!line.solids.iter().any(on_band), "{:?}", line.solids);
         assert!(line.lines.iter().any(|l| l.length > 40.0));
+    }
+
+    #[test]
+    fn only_dark_enclosed_holes_of_a_brow_zone_are_filled() {
+        // Four rings of ink (2 px thick, 20 × 8 px outside) on a 100 × 40
+        // canvas of luma 0.6: around a dark middle (0.3), around a light
+        // one, around a dark one cut open, and around a dark one too large.
+        let mut ink = Bitmap::new(100, 40);
+        let ring = |ink: &mut Bitmap, x0: usize, w: usize, open: bool| {
+            for y in 10..18 {
+                for x in x0..x0 + w {
+                    let edge = !(12..16).contains(&y) || !(x0 + 2..x0 + w - 2).contains(&x);
+                    let cut = open && x == x0 + w / 2 && y < 12;
+                    ink.set(x, y, edge && !cut);
+                }
+            }
+        };
+        ring(&mut ink, 2, 20, false);
+        ring(&mut ink, 26, 20, false);
+        ring(&mut ink, 50, 20, true);
+        ring(&mut ink, 74, 24, false);
+        let light = |x: usize| (26..46).contains(&x);
+        let work = GrayF::from_fn(100, 40, |x, y| {
+            let inside = (12..16).contains(&y) && !light(x);
+            if inside {
+                0.3
+            } else {
+                0.6
+            }
+        });
+        let before = ink.clone();
+        // The holes are 16 × 4 = 64 px, and 20 × 4 = 80 in the last ring.
+        fill_dark_holes(&mut ink, &work, [0.0, 0.0, 100.0, 40.0], 70);
+        for y in 0..40 {
+            for x in 0..100 {
+                let filled = (12..16).contains(&y) && (4..20).contains(&x);
+                assert_eq!(ink.get(x, y), before.get(x, y) || filled, "({x}, {y})");
+            }
+        }
+        // A hole is only one inside the rectangle given.
+        let mut cut = before.clone();
+        fill_dark_holes(&mut cut, &work, [0.0, 0.0, 10.0, 40.0], 70);
+        assert_eq!(cut, before);
     }
 
     #[test]
