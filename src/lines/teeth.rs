@@ -84,7 +84,7 @@ pub fn teeth_filled(
         (n > 0).then(|| *v.select_nth_unstable(n / 2).1 as f32)
     };
     let (skin, skin_red) = (median(&plane)?, median(&redness)?);
-    let r = ((RADIUS * face_width).round() as usize).max(1);
+    let r = ((RADIUS * face_width).round() as usize).clamp(1, zw.max(zh));
     let closed = closing(&plane, zw, zh, r);
     let mut out: Option<GrayImage> = None;
     for (i, ((&v, &c), (&red, &m))) in plane
