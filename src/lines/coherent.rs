@@ -510,10 +510,10 @@ fn add_far(
 
 /// Holes in `ink` inside `rect` (working pixels, `[x0, y0, x1, y1]`) that
 /// are darker than the rectangle's median in `work` (luma, 0..1) by
-/// [`DARK_HOLE`] on average, and of fewer than `max_area` pixels, made ink: the dark middle
-/// of a brow whose two edges the FDoG drew. A hole is 4-connected paper
-/// that does not reach the rectangle's edge; paper there is skin as often
-/// as not. Cost: O(rectangle pixels).
+/// [`DARK_HOLE`] on average, and of fewer than `max_area` pixels, made
+/// ink: the dark middle of a brow whose two edges the FDoG drew. A hole is
+/// 4-connected paper that does not reach the rectangle's edge; paper there
+/// is skin as often as not. Cost: O(rectangle pixels).
 fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usize) {
     let clip = |v: f32, n: usize| (v.max(0.0) as usize).min(n);
     let (x0, x1) = (clip(rect[0], ink.width()), clip(rect[2], ink.width()));
@@ -521,50 +521,43 @@ fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usi
     if x1 < x0 + 3 || y1 < y0 + 3 {
         return;
     }
+    let (w, h) = (x1 - x0, y1 - y0);
     let mut luma: Vec<f32> = (y0..y1)
-        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
-        .map(|(x, y)| work.get(x, y))
+        .flat_map(|y| (x0..x1).map(move |x| work.get(x, y)))
         .collect();
     let n = luma.len();
     let median = *luma.select_nth_unstable_by(n / 2, f32::total_cmp).1;
-    let mut seen = Bitmap::new(x1 - x0, y1 - y0);
-    for sy in y0..y1 {
-        for sx in x0..x1 {
-            if ink.get(sx, sy) || seen.get(sx - x0, sy - y0) {
-                continue;
-            }
-            seen.set(sx - x0, sy - y0, true);
-            let (mut hole, mut stack, mut open) = (Vec::new(), vec![(sx, sy)], false);
-            while let Some((x, y)) = stack.pop() {
-                hole.push((x, y));
-                open |= x == x0 || y == y0 || x + 1 == x1 || y + 1 == y1;
-                let near = [
-                    (x.wrapping_sub(1), y),
-                    (x + 1, y),
-                    (x, y.wrapping_sub(1)),
-                    (x, y + 1),
-                ];
-                for (nx, ny) in near {
-                    if (x0..x1).contains(&nx)
-                        && (y0..y1).contains(&ny)
-                        && !ink.get(nx, ny)
-                        && !seen.get(nx - x0, ny - y0)
-                    {
-                        seen.set(nx - x0, ny - y0, true);
-                        stack.push((nx, ny));
-                    }
-                }
-            }
-            let mean = hole.iter().map(|&(x, y)| work.get(x, y)).sum::<f32>() / hole.len() as f32;
-            if !open && hole.len() < max_area && mean < median - DARK_HOLE {
-                hole.into_iter().for_each(|(x, y)| ink.set(x, y, true));
-            }
+    let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x0 + x, y0 + y));
+    for hole in components(&paper, &NEIGHBOURS4) {
+        let open = hole
+            .iter()
+            .any(|&(x, y)| x == 0 || y == 0 || x + 1 == w || y + 1 == h);
+        if open || hole.len() >= max_area {
+            continue;
+        }
+        let dark = hole
+            .iter()
+            .map(|&(x, y)| work.get(x0 + x, y0 + y))
+            .sum::<f32>();
+        if dark / (hole.len() as f32) < median - DARK_HOLE {
+            hole.into_iter()
+                .for_each(|(x, y)| ink.set(x0 + x, y0 + y, true));
         }
     }
 }
 
+/// The four neighbours of a pixel that share an edge with it: paper is
+/// connected through them, where ink is through all eight.
+const NEIGHBOURS4: [(isize, isize); 4] = [(-1, 0), (1, 0), (0, -1), (0, 1)];
+
 /// The 8-connected components of a bitmap's ink, as pixel lists.
 fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
+    components(b, &Bitmap::NEIGHBOURS8)
+}
+
+/// The components of a bitmap's ink connected through `neighbours`, as
+/// pixel lists. Cost: O(pixels).
+fn components(b: &Bitmap, neighbours: &[(isize, isize)]) -> Vec<Vec<(usize, usize)>> {
     let mut seen = Bitmap::new(b.width(), b.height());
     let mut out = Vec::new();
     for (x, y) in b.ink_pixels() {
@@ -575,7 +568,7 @@ fn pieces(b: &Bitmap) -> Vec<Vec<(usize, usize)>> {
         let (mut piece, mut stack) = (Vec::new(), vec![(x, y)]);
         while let Some((px, py)) = stack.pop() {
             piece.push((px, py));
-            for (dx, dy) in Bitmap::NEIGHBOURS8 {
+            for &(dx, dy) in neighbours {
                 let (nx, ny) = (px as isize + dx, py as isize + dy);
                 if b.get_or_paper(nx, ny) && !seen.get(nx as usize, ny as usize) {
                     seen.set(nx as usize, ny as usize, true);
@@ -819,6 +812,21 @@ mod tests {
         );
     }
 
+    /// A 200-px face filling its photo, and an 80 × 60 eye window on it
+    /// centred at (100, 104).
+    const FACE_200: Rect = Rect {
+        x: 0,
+        y: 0,
+        w: 200,
+        h: 200,
+    };
+    const EYE_200: Rect = Rect {
+        x: 60,
+        y: 74,
+        w: 80,
+        h: 60,
+    };
+
     #[test]
     fn a_pupil_in_an_eye_window_stays_a_solid_dot() {
         // A soft dark blob (an iris and its pupil) under a lid line, in a 200-px face:
@@ -830,18 +838,7 @@ mod tests {
                 * (24.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
             image::Luma([(220.0 - 190.0 * disc.max(lid)) as u8])
         });
-        let face = Rect {
-            x: 0,
-            y: 0,
-            w: 200,
-            h: 200,
-        };
-        let eye = Rect {
-            x: 60,
-            y: 74,
-            w: 80,
-            h: 60,
-        };
+        let (face, eye) = (FACE_200, EYE_200);
         let in_disc = |c: &Contour| {
             c.points
                 .iter()
@@ -869,18 +866,7 @@ mod tests {
                 * (25.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
             image::Luma([(220.0 - 190.0 * band) as u8])
         });
-        let face = Rect {
-            x: 0,
-            y: 0,
-            w: 200,
-            h: 200,
-        };
-        let eye = Rect {
-            x: 60,
-            y: 74,
-            w: 80,
-            h: 60,
-        };
+        let (face, eye) = (FACE_200, EYE_200);
         let on_band = |c: &Contour| c.points.iter().all(|p| (p[1] - 78.0).abs() < 8.0);
         let brow = line_layer(&img, None, face, &[eye], &LineParams::default());
         assert!(brow.solids.iter().any(on_band), "{:?}", brow.solids);
