@@ -40,7 +40,7 @@ const TODAY: [Today; 6] = [
         features: 0.748,
         groups: [0.781, 0.700, 0.825, 0.769, 0.667],
         specks: 1,
-        ink: 0.225,
+        ink: 0.223,
     },
     Today {
         photo: "freckles.jpg",
@@ -69,7 +69,7 @@ const TODAY: [Today; 6] = [
         features: 0.828,
         groups: [0.906, 0.850, 0.950, 0.769, 0.667],
         specks: 1,
-        ink: 0.123,
+        ink: 0.121,
     },
     Today {
         photo: "woman_smile.png",

@@ -325,9 +325,21 @@ pub fn line_layer(
     // kept: thinned, it would be a stroke too short to draw, and the eye
     // would be blank.
     let min_solid = (0.06 * face_width / unit).powi(2) as usize;
+    // A brow runs across the face. A solid in a brow zone that runs up and
+    // down is the hair at a temple, where the zone reaches over the face's
+    // edge (an eye window found off the eye): it stays a line.
+    let temple = |p: &[(usize, usize)]| {
+        let (x0, x1) = p
+            .iter()
+            .fold((usize::MAX, 0), |(a, b), &(x, _)| (a.min(x), b.max(x)));
+        let (y0, y1) = p
+            .iter()
+            .fold((usize::MAX, 0), |(a, b), &(_, y)| (a.min(y), b.max(y)));
+        y1 - y0 > x1 - x0 && p.iter().any(|&(x, y)| in_brows(x, y))
+    };
     let small: Vec<Vec<(usize, usize)>> = pieces(&solid)
         .into_iter()
-        .filter(|p| p.len() < min_solid)
+        .filter(|p| p.len() < min_solid || temple(p))
         .collect();
     let pupils: Vec<usize> = eyes
         .iter()
@@ -532,7 +544,15 @@ fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usi
         let open = hole
             .iter()
             .any(|&(x, y)| x == 0 || y == 0 || x + 1 == w || y + 1 == h);
-        if open || hole.len() >= max_area {
+        // A brow's middle runs across the face; one that runs up and down
+        // lies between strands of hair at a temple.
+        let (x0h, x1h) = hole
+            .iter()
+            .fold((w, 0), |(a, b), &(x, _)| (a.min(x), b.max(x)));
+        let (y0h, y1h) = hole
+            .iter()
+            .fold((h, 0), |(a, b), &(_, y)| (a.min(y), b.max(y)));
+        if open || hole.len() >= max_area || y1h - y0h > x1h - x0h {
             continue;
         }
         let dark = hole
