@@ -905,6 +905,23 @@ mod tests {
     }
 
     #[test]
+    fn a_band_running_up_and_down_in_a_brow_zone_stays_a_line() {
+        // The same soft band as a brow, turned upright in the brow zone: a
+        // lock of hair at the temple.
+        const SIGMA: f32 = 2.5;
+        let img = GrayImage::from_fn(200, 200, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let band = (-(x - 80.0).powi(2) / (2.0 * SIGMA * SIGMA)).exp()
+                * (25.0 - (y - 75.0).abs()).clamp(0.0, 1.0);
+            image::Luma([(220.0 - 190.0 * band) as u8])
+        });
+        let layer = line_layer(&img, None, FACE_200, &[EYE_200], &LineParams::default());
+        let on_band = |c: &Contour| c.points.iter().all(|p| (p[0] - 80.0).abs() < 8.0);
+        assert!(!layer.solids.iter().any(on_band), "{:?}", layer.solids);
+        assert!(layer.lines.iter().any(|l| l.length > 40.0));
+    }
+
+    #[test]
     fn only_dark_enclosed_holes_of_a_brow_zone_are_filled() {
         // Four rings of ink (2 px thick, 20 × 8 px outside) on a 100 × 40
         // canvas of luma 0.6: around a dark middle (0.3), around a light
