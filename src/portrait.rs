@@ -830,6 +830,7 @@ pub fn line_params(style: &Style) -> LineParams {
         passes: l.passes as usize,
         nose_rho: l.nose_rho,
         lip_contrast: l.lip_contrast,
+        min_contrast: l.min_contrast,
         ..LineParams::default()
     }
 }

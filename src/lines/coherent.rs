@@ -4,7 +4,9 @@
 //!
 //! Steps: the luma is brought to a working size where the face is at most
 //! [`LineParams::max_face`] pixels wide (a huge face would draw its pores
-//! and single hairs); the ETF and FDoG run there. Line pixels start from
+//! and single hairs), and a flat face's contrast is brought up to a floor
+//! ([`LineParams::min_contrast`], see [`super::contrast`]); the ETF and
+//! FDoG run there. Line pixels start from
 //! seeds and grow by hysteresis along weaker response (`τ_low`), so a
 //! contour that fades for a stretch, as a jaw or the side of a nose does,
 //! stays one line. On the face (its box grown by [`FACE_MARGIN`]) a seed
@@ -32,6 +34,7 @@
 use image::GrayImage;
 
 use super::bezier::Point;
+use super::contrast::stretched;
 use super::join::join_through;
 use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
@@ -84,6 +87,11 @@ pub struct LineParams {
     /// photo's redness is given ([`super::lips::lip_toned`] in
     /// [`super::zones::mouth_zone`]); 0 reads luma alone.
     pub lip_contrast: f32,
+    /// The least contrast of the face, grey levels: a face box whose luma
+    /// has a smaller standard deviation is stretched up to it (by at most
+    /// [`super::contrast::MAX_GAIN`]) before the FDoG, so a flat photo
+    /// draws the lines a crisp one does. 0 reads the photo as it is.
+    pub min_contrast: f32,
 }
 
 /// How much the face box is grown on each side (as a fraction of its size)
@@ -130,6 +138,7 @@ impl Default for LineParams {
             coarse: true,
             nose_rho: 0.998,
             lip_contrast: 48.0,
+            min_contrast: 64.0,
         }
     }
 }
@@ -221,6 +230,14 @@ pub fn line_layer(
     let (ww, wh) = (work.width() as u32, work.height() as u32);
     // The size actually used on each axis, after rounding.
     let unit = w as f32 / ww as f32;
+    let box_px = |v: u32| (v as f32 / unit) as usize;
+    let face_box = [
+        box_px(face.x),
+        box_px(face.y),
+        box_px(face.x + face.w),
+        box_px(face.y + face.h),
+    ];
+    let work = stretched(&work, face_box, params.min_contrast).unwrap_or(work);
     let on_face = face_region(face, unit, ww as usize, wh as usize);
     let flow = tangent_flow(&work, &params.flow);
     let tau_low = params.tau_low.max(params.fdog.tau);
@@ -793,6 +810,36 @@ mod tests {
     use super::super::zones::{test_eye, TEST_FACE};
     use super::*;
 
+    /// The settings, with the photo read at the contrast it is drawn at:
+    /// these synthetic faces are flat but for what each test puts on them.
+    fn as_given() -> LineParams {
+        LineParams {
+            min_contrast: 0.0,
+            ..LineParams::default()
+        }
+    }
+
+    #[test]
+    fn a_faint_ring_on_a_flat_face_is_drawn_once_its_contrast_is_raised() {
+        // A ring 14 grey levels dark on a flat face: under the FDoG's
+        // threshold as it is (18 levels would pass), over it stretched by
+        // the largest gain (a flat face has no spread of its own).
+        let img = GrayImage::from_fn(200, 200, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let ring = 1.0 - ((x - 100.0).hypot(y - 100.0) - 50.0).abs().clamp(0.0, 1.0);
+            image::Luma([(150.0 - 14.0 * ring).round() as u8])
+        });
+        let rings = |p: &LineParams| {
+            line_layer(&img, None, FACE_200, &[], p)
+                .lines
+                .into_iter()
+                .filter(|l| l.closed && l.length > 300.0)
+                .count()
+        };
+        assert_eq!(rings(&as_given()), 0);
+        assert_eq!(rings(&LineParams::default()), 1);
+    }
+
     #[test]
     fn a_dark_ring_and_a_bar_give_a_line_and_a_solid() {
         // A thin dark ring (a line), anti-aliased, and a soft dark band about
@@ -811,7 +858,7 @@ mod tests {
             w: MIN_FACE as u32,
             h: 100,
         };
-        let layer = line_layer(&img, None, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &as_given());
         assert_eq!(layer.unit, 1.0);
         let ring: Vec<&InkLine> = layer
             .lines
@@ -864,14 +911,14 @@ mod tests {
                 .iter()
                 .all(|p| (p[0] - 100.0).hypot(p[1] - 104.0) < 9.0)
         };
-        let with = line_layer(&img, None, face, &[eye], &LineParams::default());
+        let with = line_layer(&img, None, face, &[eye], &as_given());
         assert!(with.solids.iter().any(in_disc), "{:?}", with.solids);
         // Without the eye window it is thinned like any small piece.
-        let without = line_layer(&img, None, face, &[], &LineParams::default());
+        let without = line_layer(&img, None, face, &[], &as_given());
         assert!(!without.solids.iter().any(in_disc));
         // A window whose middle is elsewhere keeps nothing either.
         let aside = Rect { x: 0, ..eye };
-        let far = line_layer(&img, None, face, &[aside], &LineParams::default());
+        let far = line_layer(&img, None, face, &[aside], &as_given());
         assert!(!far.solids.iter().any(in_disc));
     }
 
@@ -888,18 +935,18 @@ mod tests {
         });
         let (face, eye) = (FACE_200, EYE_200);
         let on_band = |c: &Contour| c.points.iter().all(|p| (p[1] - 78.0).abs() < 8.0);
-        let brow = line_layer(&img, None, face, &[eye], &LineParams::default());
+        let brow = line_layer(&img, None, face, &[eye], &as_given());
         assert!(brow.solids.iter().any(on_band), "{:?}", brow.solids);
         // With the depth of the rest of the face, it is a line there too.
         let plain = LineParams {
             brow_radius: 3.0,
-            ..LineParams::default()
+            ..as_given()
         };
         let thin = line_layer(&img, None, face, &[eye], &plain);
         assert!(!thin.solids.iter().any(on_band), "{:?}", thin.solids);
         // Below the eye, where no brow is, the same band is a line.
         let below = Rect { y: 20, ..eye };
-        let line = line_layer(&img, None, face, &[below], &LineParams::default());
+        let line = line_layer(&img, None, face, &[below], &as_given());
         assert!(!line.solids.iter().any(on_band), "{:?}", line.solids);
         assert!(line.lines.iter().any(|l| l.length > 40.0));
     }
@@ -915,7 +962,7 @@ mod tests {
                 * (25.0 - (y - 75.0).abs()).clamp(0.0, 1.0);
             image::Luma([(220.0 - 190.0 * band) as u8])
         });
-        let layer = line_layer(&img, None, FACE_200, &[EYE_200], &LineParams::default());
+        let layer = line_layer(&img, None, FACE_200, &[EYE_200], &as_given());
         let on_band = |c: &Contour| c.points.iter().all(|p| (p[0] - 80.0).abs() < 8.0);
         assert!(!layer.solids.iter().any(on_band), "{:?}", layer.solids);
         assert!(layer.lines.iter().any(|l| l.length > 40.0));
@@ -976,7 +1023,7 @@ mod tests {
         });
         let face = TEST_FACE;
         let eyes = [test_eye(215, 110), test_eye(105, 110)];
-        let params = LineParams::default();
+        let params = as_given();
         assert!(line_layer(&luma, None, face, &eyes, &params)
             .lines
             .is_empty());
@@ -1043,13 +1090,13 @@ mod tests {
                 .filter(|p| (p[0] - cx).abs() < 4.0 && (145.0..190.0).contains(&p[1]))
                 .count()
         };
-        let nose = line_layer(&img, None, face, &eyes, &LineParams::default());
+        let nose = line_layer(&img, None, face, &eyes, &as_given());
         assert!(drawn_at(&nose, 160.0) >= 30, "{:?}", nose.lines);
         assert_eq!(drawn_at(&nose, 90.0), 0);
         // With the nose filtered as the rest of the face, neither is drawn.
         let plain = LineParams {
-            nose_rho: LineParams::default().fdog.rho,
-            ..LineParams::default()
+            nose_rho: as_given().fdog.rho,
+            ..as_given()
         };
         let flat = line_layer(&img, None, face, &eyes, &plain);
         assert_eq!(drawn_at(&flat, 160.0), 0);
@@ -1071,7 +1118,7 @@ mod tests {
             w: 75,
             h: 75,
         };
-        let layer = line_layer(&img, None, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &as_given());
         assert!((layer.unit - 0.5).abs() < 1e-3, "unit {}", layer.unit);
         let on = |r: f32| {
             layer.lines.iter().any(|l| {
@@ -1095,7 +1142,7 @@ mod tests {
             w: 640,
             h: 200,
         };
-        let layer = line_layer(&img, None, face, &[], &LineParams::default());
+        let layer = line_layer(&img, None, face, &[], &as_given());
         assert!((layer.unit - 2.0).abs() < 1e-3);
         assert!(!layer.lines.is_empty());
         for l in &layer.lines {

@@ -2,6 +2,7 @@
 
 pub mod bezier;
 pub mod coherent;
+pub mod contrast;
 pub mod fit;
 pub mod flrec;
 pub mod join;

@@ -290,6 +290,11 @@ pub struct Lines {
     /// more than of lightness, then becomes a line. 0 reads luma alone.
     /// Default 48.
     pub lip_contrast: f32,
+    /// The least contrast of the face, grey levels (the standard deviation
+    /// of the face box's luma), 0..=128: a flatter photo is stretched up to
+    /// it, by at most 1.6, before its lines are sought. 0 reads the photo as
+    /// it is. Default 64.
+    pub min_contrast: f32,
     /// τ, the threshold that starts a line (smaller: fewer lines), 0.01..=1.
     /// Default 0.5.
     pub tau: f32,
@@ -479,6 +484,7 @@ impl Default for Style {
                 rho: 0.99,
                 nose_rho: 0.998,
                 lip_contrast: 48.0,
+                min_contrast: 64.0,
                 tau: 0.5,
                 tau_low: 0.85,
                 passes: 2,
@@ -735,6 +741,7 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."rho", 0.5..=1.0 "", lines.rho),
     spec!(num "lines"."nose_rho", 0.5..=1.0 "", lines.nose_rho),
     spec!(num "lines"."lip_contrast", 0.0..=255.0 "grey levels", lines.lip_contrast),
+    spec!(num "lines"."min_contrast", 0.0..=128.0 "grey levels", lines.min_contrast),
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
     spec!(num "lines"."tau_low", 0.01..=1.0 "", lines.tau_low),
     spec!(int "lines"."passes", 1..=4, "", u32, lines.passes),
