@@ -63,7 +63,15 @@ pub struct Coverage {
     /// outlines' total, zero.
     blocks: Vec<u64>,
     shift: u32,
+    /// Per window row, the columns touched since the last resolve,
+    /// `[first, last + 1)`: within its first and last block a thin
+    /// stroke's row is a few cells of the block's sixteen or more, and the
+    /// rest hold zero.
+    spans: Vec<[u32; 2]>,
 }
+
+/// A row's span with no column touched.
+const NO_SPAN: [u32; 2] = [u32::MAX, 0];
 
 /// The fewest columns a block of [`Coverage::blocks`] spans, as a power of
 /// two: a cache line of cells.
@@ -90,6 +98,7 @@ impl Coverage {
             rows: (h, 0),
             blocks: vec![0; h],
             shift: block_shift(w),
+            spans: vec![NO_SPAN; h],
         }
     }
 
@@ -196,6 +205,8 @@ impl Coverage {
         // Blocks lo >> shift ..= (hi - 1) >> shift; the last is below 64.
         let (a, b) = (lo >> self.shift, (hi - 1) >> self.shift);
         self.blocks[wrow] |= (u64::MAX >> (63 - b)) & (u64::MAX << a);
+        let span = &mut self.spans[wrow];
+        *span = [span[0].min(lo), span[1].max(hi)];
         let base = wrow * self.ww;
         if r <= first + 1.0 {
             self.cell(base, first, 0.5 * (l + r), d);
@@ -360,6 +371,8 @@ impl Coverage {
         let block = 1usize << self.shift;
         for row in lo..hi.min(self.wh) {
             let mut bits = std::mem::take(&mut self.blocks[row]);
+            let [lo, hi] = std::mem::replace(&mut self.spans[row], NO_SPAN);
+            let (lo, hi) = (lo as usize, hi as usize);
             let cells = &mut self.acc[row * self.ww..(row + 1) * self.ww];
             let pixel = (self.y0 + row) * self.w + self.x0;
             let mut sum = 0.0f32;
@@ -367,26 +380,40 @@ impl Coverage {
             while bits != 0 {
                 let start = (bits.trailing_zeros() as usize) << self.shift;
                 bits &= bits - 1;
-                // Untouched cells hold zero: the coverage of the gap is
+                let end = (start + block).min(self.ww);
+                // Untouched cells hold zero, those of the gap and those of
+                // the block outside the row's span: the coverage there is
                 // that of the sum so far, for every pixel of it.
+                let (from, to) = (start.max(lo).min(end), end.min(hi).max(start));
                 let c = coverage(sum);
                 if c > EPSILON {
-                    (x..start).for_each(|i| f(pixel + i, c));
+                    paint_run(&mut f, pixel + x..pixel + from, c);
                 }
-                let end = (start + block).min(self.ww);
-                for (i, a) in cells[start..end].iter_mut().enumerate() {
+                for (i, a) in cells[from..to.max(from)].iter_mut().enumerate() {
                     sum += *a;
                     *a = 0.0;
                     let c = coverage(sum);
                     if c > EPSILON {
-                        f(pixel + start + i, c);
+                        f(pixel + from + i, c);
                     }
+                }
+                let c = coverage(sum);
+                if c > EPSILON {
+                    paint_run(&mut f, pixel + to.max(from)..pixel + end, c);
                 }
                 x = end;
             }
         }
         self.rows = (self.wh, 0);
     }
+}
+
+/// Calls `f(i, c)` for every pixel `i` of `run`: the pixels of a row
+/// between the cells that carry coverage, which all have the same. Kept
+/// out of line so the hot loop over cells keeps `f` inlined.
+#[inline(never)]
+fn paint_run(f: &mut impl FnMut(usize, f32), run: std::ops::Range<usize>, c: f32) {
+    run.for_each(|i| f(i, c));
 }
 
 /// The even-odd coverage of a winding sum: its distance to the nearest
@@ -693,6 +720,30 @@ mod tests {
             for x in 0..6 {
                 let inside = (1..4).contains(&x) && (1..3).contains(&y);
                 assert_eq!(c[y * 6 + x], if inside { 1.0 } else { 0.0 }, "{x},{y}");
+            }
+        }
+    }
+
+    #[test]
+    fn strokes_apart_in_one_block_and_across_blocks_keep_their_gaps() {
+        // Three bars in the same rows: two within one 16-column block with
+        // paper between them, one in a later block; one of them half a
+        // pixel off the grid, so its edge cells are halves.
+        let bars = [
+            rect(1.0, 1.0, 3.0, 4.0),
+            rect(8.5, 1.0, 10.5, 4.0),
+            rect(40.0, 1.0, 42.0, 4.0),
+        ];
+        let c = coverage(64, 5, &bars);
+        for y in 0..5 {
+            for x in 0..64 {
+                let rows = (1..4).contains(&y);
+                let want = match x {
+                    1 | 2 | 9 | 40 | 41 if rows => 1.0,
+                    8 | 10 if rows => 0.5,
+                    _ => 0.0,
+                };
+                assert_eq!(c[y * 64 + x], want, "{x},{y}");
             }
         }
     }
