@@ -138,7 +138,7 @@ impl Default for LineParams {
             coarse: true,
             nose_rho: 0.998,
             lip_contrast: 48.0,
-            min_contrast: 64.0,
+            min_contrast: 58.0,
         }
     }
 }

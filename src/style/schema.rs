@@ -293,7 +293,7 @@ pub struct Lines {
     /// The least contrast of the face, grey levels (the standard deviation
     /// of the face box's luma), 0..=128: a flatter photo is stretched up to
     /// it, by at most 1.6, before its lines are sought. 0 reads the photo as
-    /// it is. Default 64.
+    /// it is. Default 58.
     pub min_contrast: f32,
     /// τ, the threshold that starts a line (smaller: fewer lines), 0.01..=1.
     /// Default 0.5.
@@ -484,7 +484,7 @@ impl Default for Style {
                 rho: 0.99,
                 nose_rho: 0.998,
                 lip_contrast: 48.0,
-                min_contrast: 64.0,
+                min_contrast: 58.0,
                 tau: 0.5,
                 tau_low: 0.85,
                 passes: 2,
