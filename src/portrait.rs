@@ -196,11 +196,20 @@ pub const FACE_HISTOGRAM_MARGIN: f32 = 0.15;
 /// costs about 25 bytes of edge-detection scratch.
 pub const MAX_WINDOW_PIXELS: f32 = 4_194_304.0;
 
+/// The widest a face is, by default, once its windows are enlarged:
+/// pixels. The line layer reads a face at most 320 px wide
+/// ([`crate::lines::coherent::LineParams::max_face`]), and the windows'
+/// detail lines, finer, need no more than twice that: the windows of a
+/// larger face are enlarged less (a 700-px face's not at all), which draws
+/// the same lines in a quarter of the pixels.
+pub const DETAIL_FACE: f32 = 640.0;
+
 /// The enlargement the windows of `layout` get for a requested `enlarge`:
-/// the same for every window, at most `enlarge`, and small enough that the
-/// largest window stays within [`MAX_WINDOW_PIXELS`] (but never below 1:
-/// a window is never reduced). Cost: constant.
-pub fn window_enlargement(layout: &Layout, enlarge: f32) -> f32 {
+/// the same for every window, at most `enlarge`, at most what brings the
+/// face to `detail_face` pixels, and small enough that the largest window
+/// stays within [`MAX_WINDOW_PIXELS`] (but never below 1: a window is
+/// never reduced). Cost: constant.
+pub fn window_enlargement(layout: &Layout, enlarge: f32, detail_face: f32) -> f32 {
     let largest = layout
         .windows
         .iter()
@@ -209,7 +218,15 @@ pub fn window_enlargement(layout: &Layout, enlarge: f32) -> f32 {
     if largest <= 0.0 {
         return enlarge;
     }
-    enlarge.min((MAX_WINDOW_PIXELS / largest).sqrt()).max(1.0)
+    let by_face = if layout.face.w > 0 {
+        detail_face / layout.face.w as f32
+    } else {
+        f32::INFINITY
+    };
+    enlarge
+        .min((MAX_WINDOW_PIXELS / largest).sqrt())
+        .min(by_face)
+        .max(1.0)
 }
 
 /// Settings of the analysis.
@@ -220,9 +237,13 @@ pub struct AnalysisOptions {
     /// Its parameters (at the enlarged window's scale).
     pub edge_params: EdgeParams,
     /// Enlargement of each window before edge detection (default 2),
-    /// lowered where a window would exceed [`MAX_WINDOW_PIXELS`] (see
-    /// [`window_enlargement`]).
+    /// lowered where a window would exceed [`MAX_WINDOW_PIXELS`] or the face
+    /// `detail_face` (see [`window_enlargement`]).
     pub enlarge: f32,
+    /// The widest the face may be in an enlarged window, pixels (default
+    /// [`DETAIL_FACE`]; infinity for no bound, as for an enlargement asked
+    /// for by hand).
+    pub detail_face: f32,
     /// Detail edges within this many photo pixels of a two-tone boundary
     /// are dropped as main contours (default 2).
     pub contour_margin: f32,
@@ -242,6 +263,7 @@ impl Default for AnalysisOptions {
             operator: EdgeOperator::LogCanny,
             edge_params: EdgeParams::default(),
             enlarge: 2.0,
+            detail_face: DETAIL_FACE,
             contour_margin: 2.0,
             threshold: ThresholdSource::Face,
             lines: Some(LineParams::default()),
@@ -327,7 +349,7 @@ pub fn analyze(
         &clipped
     };
     let opts = &AnalysisOptions {
-        enlarge: window_enlargement(layout, opts.enlarge),
+        enlarge: window_enlargement(layout, opts.enlarge, opts.detail_face),
         ..opts.clone()
     };
     let threshold = threshold_for(luma, layout, opts.threshold);
@@ -872,18 +894,32 @@ mod tests {
     #[test]
     fn large_windows_are_enlarged_less_and_never_reduced() {
         // A 200-px face: its windows are far below the bound.
-        assert_eq!(window_enlargement(&layout(200, 400), 8.0), 8.0);
+        assert_eq!(window_enlargement(&layout(200, 400), 8.0, INF), 8.0);
         // A 2400-px face: its largest window (0.44 × 0.3 of the face, and
         // 0.72 × 0.28 for the forehead) enlarged 8× would be 66 MP.
         let big = layout(2400, 2400);
-        let f = window_enlargement(&big, 8.0);
+        let f = window_enlargement(&big, 8.0, INF);
         assert!((1.0..8.0).contains(&f), "{f}");
         for w in &big.windows {
             let px = w.rect.w as f32 * w.rect.h as f32 * f * f;
             assert!(px <= MAX_WINDOW_PIXELS * 1.0001, "{:?}: {px}", w.name);
         }
         // A window already over the bound is analysed as it is.
-        assert_eq!(window_enlargement(&layout(9000, 9000), 2.0), 1.0);
+        assert_eq!(window_enlargement(&layout(9000, 9000), 2.0, INF), 1.0);
+    }
+
+    const INF: f32 = f32::INFINITY;
+
+    #[test]
+    fn the_windows_of_a_large_face_are_enlarged_to_the_detail_face_only() {
+        // A 250-px face: twice, as asked. A 400-px face: to 640 px.
+        assert_eq!(window_enlargement(&layout(250, 400), 2.0, DETAIL_FACE), 2.0);
+        let f = window_enlargement(&layout(400, 600), 2.0, DETAIL_FACE);
+        assert!((f - 1.6).abs() < 1e-6, "{f}");
+        // A 700-px face is read at its size, never reduced.
+        assert_eq!(window_enlargement(&layout(700, 900), 2.0, DETAIL_FACE), 1.0);
+        // With no bound, the request stands.
+        assert_eq!(window_enlargement(&layout(400, 600), 2.0, INF), 2.0);
     }
 
     #[test]
@@ -914,11 +950,12 @@ mod tests {
         let l = layout(2400, 2400);
         let opts = AnalysisOptions {
             enlarge: 8.0,
+            detail_face: INF,
             lines: None,
             freckles: false,
             ..AnalysisOptions::default()
         };
         let a = analyze(&luma, None, &l, &opts);
-        assert_eq!(a.flrec.scale, window_enlargement(&l, 8.0));
+        assert_eq!(a.flrec.scale, window_enlargement(&l, 8.0, INF));
     }
 }

@@ -12,7 +12,7 @@ use linemorph::face::WindowName;
 use linemorph::face::{detect_face, layout_from_face, parse_regions, refine_eyes, Layout, Rect};
 use linemorph::lines::LevelOfDetail;
 use linemorph::photo::{decode, DecodeLimits, Limit};
-use linemorph::portrait::{AnalysisOptions, ThresholdSource};
+use linemorph::portrait::{AnalysisOptions, ThresholdSource, DETAIL_FACE};
 use linemorph::raster::edges::{EdgeOperator, EdgeParams};
 use linemorph::raster::luma::luma;
 use linemorph::SvgLimit;
@@ -205,9 +205,10 @@ pub struct AnalysisArgs {
     /// Edge operator for the detail lines.
     #[arg(long, value_name = "OP", default_value = "log+canny", value_parser = parse_operator)]
     pub edges: EdgeOperator,
-    /// Enlargement of each window before edge detection.
-    #[arg(long, value_name = "FACTOR", default_value_t = 2.0)]
-    pub enlarge: f32,
+    /// Enlargement of each window before edge detection [default: 2, less
+    /// for a face wider than 320 px, so that it is 640 px wide enlarged].
+    #[arg(long, value_name = "FACTOR")]
+    pub enlarge: Option<f32>,
     /// Detail edges within this many photo pixels of a two-tone boundary are dropped.
     #[arg(long, value_name = "PX", default_value_t = 2.0)]
     pub contour_margin: f32,
@@ -571,10 +572,9 @@ impl AnalysisArgs {
             }
             p.gradient_threshold = Some(t);
         }
-        if !(self.enlarge >= 1.0 && self.enlarge <= 8.0) {
+        if let Some(e) = self.enlarge.filter(|e| !(*e >= 1.0 && *e <= 8.0)) {
             return Err(CliError::usage(format!(
-                "--enlarge must be within 1..8, got {}",
-                self.enlarge
+                "--enlarge must be within 1..8, got {e}"
             )));
         }
         if !(self.contour_margin >= 0.0 && self.contour_margin <= 100.0) {
@@ -586,7 +586,9 @@ impl AnalysisArgs {
         Ok(AnalysisOptions {
             operator: self.edges,
             edge_params: p,
-            enlarge: self.enlarge,
+            // An enlargement asked for is kept, whatever the face's size.
+            enlarge: self.enlarge.unwrap_or(AnalysisOptions::default().enlarge),
+            detail_face: self.enlarge.map_or(DETAIL_FACE, |_| f32::INFINITY),
             contour_margin: self.contour_margin,
             threshold: match (self.threshold, self.threshold_from) {
                 (Some(t), _) => ThresholdSource::Fixed(t),

@@ -197,8 +197,11 @@ pub fn run(a: PortraitArgs) -> Result<(), CliError> {
     let style = a.style.load()?;
     let opts = a.analysis.options()?.for_style(&style);
     let photo = load(&a.photo)?;
-    let used = linemorph::portrait::window_enlargement(&photo.layout, opts.enlarge);
-    if used < opts.enlarge {
+    let used =
+        linemorph::portrait::window_enlargement(&photo.layout, opts.enlarge, opts.detail_face);
+    // Only an enlargement asked for is worth a word: the default follows
+    // the face.
+    if a.analysis.enlarge.is_some() && used < opts.enlarge {
         say!(
             "linemorph: {}: --enlarge {} is lowered to {used:.2} for windows this large (an enlarged window has at most {} pixels)",
             a.photo.photo.display(),

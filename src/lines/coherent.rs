@@ -34,7 +34,7 @@
 use image::GrayImage;
 
 use super::bezier::Point;
-use super::contrast::stretched;
+use super::contrast::stretch;
 use super::join::join_through;
 use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
@@ -220,7 +220,7 @@ pub fn line_layer(
         ((w as f32 * scale).round() as u32).max(1),
         ((h as f32 * scale).round() as u32).max(1),
     );
-    let work = if (ww, wh) == (w, h) {
+    let mut work = if (ww, wh) == (w, h) {
         GrayF::from_luma(luma)
     } else if scale > 1.0 {
         enlarge(&GrayF::from_luma(luma), scale)
@@ -237,7 +237,7 @@ pub fn line_layer(
         box_px(face.x + face.w),
         box_px(face.y + face.h),
     ];
-    let work = stretched(&work, face_box, params.min_contrast).unwrap_or(work);
+    stretch(&mut work, face_box, params.min_contrast);
     let on_face = face_region(face, unit, ww as usize, wh as usize);
     let flow = tangent_flow(&work, &params.flow);
     let tau_low = params.tau_low.max(params.fdog.tau);

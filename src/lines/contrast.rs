@@ -27,20 +27,22 @@ pub fn contrast_gain(img: &GrayF, rect: [usize; 4], floor: f32) -> f32 {
     mean_and_spread(img, rect).map_or(1.0, |(_, sd)| gain_for(sd, floor))
 }
 
-/// `img` stretched by [`contrast_gain`] about its mean inside `rect`,
-/// clamped to `0..=1`; `None` when the gain is 1, so nothing is copied.
-/// Cost: one pass over the rectangle, one over the image.
-pub fn stretched(img: &GrayF, rect: [usize; 4], floor: f32) -> Option<GrayF> {
-    let (mean, sd) = mean_and_spread(img, rect)?;
+/// Stretches `img` in place by [`contrast_gain`] about its mean inside
+/// `rect`, clamped to `0..=1` (in place: on a large photo a copy of the
+/// working image would be a fifth of the run's peak memory), and returns
+/// the gain; at 1 nothing is written. Cost: one pass over the rectangle,
+/// one over the image.
+pub fn stretch(img: &mut GrayF, rect: [usize; 4], floor: f32) -> f32 {
+    let Some((mean, sd)) = mean_and_spread(img, rect) else {
+        return 1.0;
+    };
     let gain = gain_for(sd, floor);
-    if gain == 1.0 {
-        return None;
+    if gain != 1.0 {
+        for v in img.as_mut_slice() {
+            *v = (mean + gain * (*v - mean)).clamp(0.0, 1.0);
+        }
     }
-    let mut out = img.clone();
-    for v in out.as_mut_slice() {
-        *v = (mean + gain * (*v - mean)).clamp(0.0, 1.0);
-    }
-    Some(out)
+    gain
 }
 
 fn gain_for(sd: f32, floor: f32) -> f32 {
@@ -91,7 +93,8 @@ mod tests {
         let img = halves(0.5, 20.0 / 255.0);
         let g = contrast_gain(&img, ALL, 30.0);
         assert!((g - 1.5).abs() < 1e-3, "{g}");
-        let s = stretched(&img, ALL, 30.0).expect("stretched");
+        let mut s = img.clone();
+        assert_eq!(stretch(&mut s, ALL, 30.0), g);
         assert!((s.get(0, 0) - (0.5 - 30.0 / 255.0)).abs() < 1e-4);
         assert!((s.get(39, 0) - (0.5 + 30.0 / 255.0)).abs() < 1e-4);
     }
@@ -100,7 +103,9 @@ mod tests {
     fn a_crisp_face_an_empty_box_and_no_floor_are_left_alone() {
         let img = halves(0.5, 40.0 / 255.0);
         assert_eq!(contrast_gain(&img, ALL, 30.0), 1.0);
-        assert!(stretched(&img, ALL, 30.0).is_none());
+        let mut same = img.clone();
+        assert_eq!(stretch(&mut same, ALL, 30.0), 1.0);
+        assert_eq!(same, img);
         assert_eq!(contrast_gain(&halves(0.5, 0.01), ALL, 0.0), 1.0);
         assert_eq!(contrast_gain(&img, [10, 10, 10, 30], 30.0), 1.0);
         assert_eq!(contrast_gain(&img, [50, 50, 60, 60], 30.0), 1.0);
@@ -112,10 +117,12 @@ mod tests {
         let img = halves(0.5, 0.2);
         assert_eq!(contrast_gain(&img, [0, 0, 20, 40], 30.0), MAX_GAIN);
         // The stretch about the box's mean clamps what leaves 0..=1.
-        let s = stretched(&img, [0, 0, 20, 40], 30.0).expect("stretched");
+        let mut s = img.clone();
+        assert_eq!(stretch(&mut s, [0, 0, 20, 40], 30.0), MAX_GAIN);
         assert!((s.get(0, 0) - 0.3).abs() < 1e-5);
         assert!((s.get(39, 0) - (0.3 + MAX_GAIN * 0.4)).abs() < 1e-5);
-        let dark = stretched(&halves(0.1, 0.05), [20, 0, 40, 40], 30.0).unwrap();
+        let mut dark = halves(0.1, 0.05);
+        stretch(&mut dark, [20, 0, 40, 40], 30.0);
         assert_eq!(dark.get(0, 0), 0.0);
     }
 }
