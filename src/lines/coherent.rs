@@ -345,15 +345,7 @@ pub fn line_layer(
     // A brow runs across the face. A solid in a brow zone that runs up and
     // down is the hair at a temple, where the zone reaches over the face's
     // edge (an eye window found off the eye): it stays a line.
-    let temple = |p: &[(usize, usize)]| {
-        let (x0, x1) = p
-            .iter()
-            .fold((usize::MAX, 0), |(a, b), &(x, _)| (a.min(x), b.max(x)));
-        let (y0, y1) = p
-            .iter()
-            .fold((usize::MAX, 0), |(a, b), &(_, y)| (a.min(y), b.max(y)));
-        y1 - y0 > x1 - x0 && p.iter().any(|&(x, y)| in_brows(x, y))
-    };
+    let temple = |p: &[(usize, usize)]| upright(p) && p.iter().any(|&(x, y)| in_brows(x, y));
     let small: Vec<Vec<(usize, usize)>> = pieces(&solid)
         .into_iter()
         .filter(|p| p.len() < min_solid || temple(p))
@@ -563,13 +555,7 @@ fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usi
             .any(|&(x, y)| x == 0 || y == 0 || x + 1 == w || y + 1 == h);
         // A brow's middle runs across the face; one that runs up and down
         // lies between strands of hair at a temple.
-        let (x0h, x1h) = hole
-            .iter()
-            .fold((w, 0), |(a, b), &(x, _)| (a.min(x), b.max(x)));
-        let (y0h, y1h) = hole
-            .iter()
-            .fold((h, 0), |(a, b), &(_, y)| (a.min(y), b.max(y)));
-        if open || hole.len() >= max_area || y1h - y0h > x1h - x0h {
+        if open || hole.len() >= max_area || upright(&hole) {
             continue;
         }
         let dark = hole
@@ -581,6 +567,19 @@ fn fill_dark_holes(ink: &mut Bitmap, work: &GrayF, rect: [f32; 4], max_area: usi
                 .for_each(|(x, y)| ink.set(x0 + x, y0 + y, true));
         }
     }
+}
+
+/// Whether the pixels' box is taller than wide (`false` for none).
+fn upright(pixels: &[(usize, usize)]) -> bool {
+    let Some(&(x, y)) = pixels.first() else {
+        return false;
+    };
+    let (mut lo, mut hi) = ([x, y], [x, y]);
+    for &(x, y) in pixels {
+        lo = [lo[0].min(x), lo[1].min(y)];
+        hi = [hi[0].max(x), hi[1].max(y)];
+    }
+    hi[1] - lo[1] > hi[0] - lo[0]
 }
 
 /// The four neighbours of a pixel that share an edge with it: paper is
@@ -922,17 +921,25 @@ mod tests {
         assert!(!far.solids.iter().any(in_disc));
     }
 
+    /// A 200-px photo of a soft dark band 50 px long and about 6 px across
+    /// (a Gaussian of σ 2.5), like a brow, centred at `centre`: lying, or
+    /// `upright`.
+    fn soft_band(upright: bool, centre: [f32; 2]) -> GrayImage {
+        const SIGMA: f32 = 2.5;
+        GrayImage::from_fn(200, 200, |x, y| {
+            let (x, y) = (x as f32 + 0.5 - centre[0], y as f32 + 0.5 - centre[1]);
+            let (along, across) = if upright { (y, x) } else { (x, y) };
+            let band = (-across.powi(2) / (2.0 * SIGMA * SIGMA)).exp()
+                * (25.0 - along.abs()).clamp(0.0, 1.0);
+            image::Luma([(220.0 - 190.0 * band) as u8])
+        })
+    }
+
     #[test]
     fn a_band_over_an_eye_is_a_solid_brow_where_elsewhere_it_is_a_line() {
         // A soft dark band 50 px long, like a brow, 0.3 of the eyes' distance
         // (88 px on this 200-px face) above an eye window's centre.
-        const SIGMA: f32 = 2.5;
-        let img = GrayImage::from_fn(200, 200, |x, y| {
-            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
-            let band = (-(y - 78.0).powi(2) / (2.0 * SIGMA * SIGMA)).exp()
-                * (25.0 - (x - 100.0).abs()).clamp(0.0, 1.0);
-            image::Luma([(220.0 - 190.0 * band) as u8])
-        });
+        let img = soft_band(false, [100.0, 78.0]);
         let (face, eye) = (FACE_200, EYE_200);
         let on_band = |c: &Contour| c.points.iter().all(|p| (p[1] - 78.0).abs() < 8.0);
         let brow = line_layer(&img, None, face, &[eye], &as_given());
@@ -955,13 +962,7 @@ mod tests {
     fn a_band_running_up_and_down_in_a_brow_zone_stays_a_line() {
         // The same soft band as a brow, turned upright in the brow zone: a
         // lock of hair at the temple.
-        const SIGMA: f32 = 2.5;
-        let img = GrayImage::from_fn(200, 200, |x, y| {
-            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
-            let band = (-(x - 80.0).powi(2) / (2.0 * SIGMA * SIGMA)).exp()
-                * (25.0 - (y - 75.0).abs()).clamp(0.0, 1.0);
-            image::Luma([(220.0 - 190.0 * band) as u8])
-        });
+        let img = soft_band(true, [80.0, 75.0]);
         let layer = line_layer(&img, None, FACE_200, &[EYE_200], &as_given());
         let on_band = |c: &Contour| c.points.iter().all(|p| (p[0] - 80.0).abs() < 8.0);
         assert!(!layer.solids.iter().any(on_band), "{:?}", layer.solids);

@@ -18,20 +18,15 @@ use crate::raster::GrayF;
 /// further it would draw its noise (grain, JPEG blocks) as lines.
 pub const MAX_GAIN: f32 = 1.6;
 
-/// The gain that brings the standard deviation of `img` (intensities
-/// `0..=1`) inside `rect` (pixels, `[x0, y0, x1, y1]`, clipped to the image)
-/// up to `floor` grey levels (of 255), at most [`MAX_GAIN`]; 1 when it is
-/// there already, when `floor` is 0 or the rectangle holds no pixel.
-/// Cost: one pass over the rectangle.
-pub fn contrast_gain(img: &GrayF, rect: [usize; 4], floor: f32) -> f32 {
-    mean_and_spread(img, rect).map_or(1.0, |(_, sd)| gain_for(sd, floor))
-}
-
-/// Stretches `img` in place by [`contrast_gain`] about its mean inside
-/// `rect`, clamped to `0..=1` (in place: on a large photo a copy of the
-/// working image would be a fifth of the run's peak memory), and returns
-/// the gain; at 1 nothing is written. Cost: one pass over the rectangle,
-/// one over the image.
+/// Stretches `img` (intensities `0..=1`) in place about its mean inside
+/// `rect` (pixels, `[x0, y0, x1, y1]`, clipped to the image), clamped to
+/// `0..=1`, by the gain that brings its standard deviation there up to
+/// `floor` grey levels (of 255), at most [`MAX_GAIN`], and returns the
+/// gain. It is 1, and nothing is written, when the spread is there
+/// already, when `floor` is 0 or the rectangle holds no pixel. In place:
+/// on a large photo a copy of the working image would be a fifth of the
+/// run's peak memory. Cost: one pass over the rectangle, one over the
+/// image.
 pub fn stretch(img: &mut GrayF, rect: [usize; 4], floor: f32) -> f32 {
     let Some((mean, sd)) = mean_and_spread(img, rect) else {
         return 1.0;
@@ -86,6 +81,11 @@ mod tests {
     }
 
     const ALL: [usize; 4] = [0, 0, 40, 40];
+
+    /// The gain [`stretch`] applies, on a copy.
+    fn contrast_gain(img: &GrayF, rect: [usize; 4], floor: f32) -> f32 {
+        stretch(&mut img.clone(), rect, floor)
+    }
 
     #[test]
     fn a_flat_face_is_stretched_to_the_floor_about_its_mean() {
