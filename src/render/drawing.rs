@@ -14,6 +14,10 @@ pub enum Seg {
     Cubic(Point, Point, Point),
 }
 
+/// The control-point distance of a quarter circle of radius 1 as a cubic,
+/// `4(√2 − 1)/3`: the curve is off the circle by at most 0.03 % of `r`.
+const CIRCLE_K: f32 = 0.552_284_8;
+
 /// A connected run of segments from a start point, open or closed.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct SubPath {
@@ -76,6 +80,55 @@ impl SubPath {
         });
         chord(end, self.start);
         area / 2.0
+    }
+
+    /// A circle of radius `r` (pixels) about `c` as four cubics, starting
+    /// at its rightmost point and turning clockwise on screen.
+    pub fn circle(c: Point, r: f32) -> SubPath {
+        let p = |dx: f32, dy: f32| [c[0] + dx, c[1] + dy];
+        let k = CIRCLE_K * r;
+        SubPath {
+            start: p(r, 0.0),
+            segs: vec![
+                Seg::Cubic(p(r, k), p(k, r), p(0.0, r)),
+                Seg::Cubic(p(-k, r), p(-r, k), p(-r, 0.0)),
+                Seg::Cubic(p(-r, -k), p(-k, -r), p(0.0, -r)),
+                Seg::Cubic(p(k, -r), p(r, -k), p(r, 0.0)),
+            ],
+            closed: true,
+        }
+    }
+
+    /// The centre and radius of a sub-path that [`SubPath::circle`] made
+    /// (to within a thousandth of the radius, for the rounding of its
+    /// arithmetic), else `None`.
+    pub fn as_circle(&self) -> Option<(Point, f32)> {
+        let Some(&Seg::Cubic(_, _, left)) = self.segs.get(1) else {
+            return None;
+        };
+        let c = lerp_point(self.start, left, 0.5);
+        let r = 0.5 * (self.start[0] - left[0]);
+        let twin = SubPath::circle(c, r);
+        let tol = 1e-3 * r.max(1.0);
+        let near = |p: Point, q: Point| (p[0] - q[0]).abs() <= tol && (p[1] - q[1]).abs() <= tol;
+        let alike = r > 0.0
+            && self.closed
+            && self.segs.len() == 4
+            && self.points().count() == 13
+            && self.points().zip(twin.points()).all(|(p, q)| near(p, q));
+        alike.then_some((c, r))
+    }
+
+    /// Every point that defines it, in order: its start, then each
+    /// segment's control and end points.
+    pub fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        std::iter::once(self.start).chain(self.segs.iter().flat_map(|s| {
+            let (n, pts) = match *s {
+                Seg::Line(p) => (1, [p; 3]),
+                Seg::Cubic(a, b, c) => (3, [a, b, c]),
+            };
+            pts.into_iter().take(n)
+        }))
     }
 
     /// Whether it is closed and encloses under a hundredth of a square
@@ -608,17 +661,7 @@ mod tests {
     }
 
     fn points_of(paths: &[SubPath]) -> Vec<[f32; 2]> {
-        let mut want = Vec::new();
-        for sp in paths {
-            want.push(sp.start);
-            for seg in &sp.segs {
-                match *seg {
-                    Seg::Line(p) => want.push(p),
-                    Seg::Cubic(a, b, c) => want.extend([a, b, c]),
-                }
-            }
-        }
-        want
+        paths.iter().flat_map(SubPath::points).collect()
     }
 
     fn sub_paths() -> impl proptest::strategy::Strategy<Value = Vec<SubPath>> {

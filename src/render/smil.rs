@@ -8,9 +8,11 @@ use svg::node::element::{Animate, Group, Rectangle};
 use svg::Document;
 
 use super::drawing::{
-    hex, path_data_coarse, push_num, same_structure, Drawing, Item, Paint, SubPath,
+    hex, path_data_coarse, push_num, same_structure, Drawing, Item, LineCap, LineJoin, Paint,
+    SubPath,
 };
 use super::svg::item_path;
+use crate::lines::bezier::Point;
 
 /// How the animation repeats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -205,24 +207,172 @@ fn opacity_str(v: f32) -> String {
 
 /// The item, its path animated from `a` to `b` when their structure
 /// matches; otherwise both, cross-fading.
-fn morph_item(a: &Item, b: &Item, t: Clock, g: Group) -> Group {
+fn morph_item(a: &Item, b: &Item, t: Clock, mut g: Group) -> Group {
     if same_structure(&a.paths, &b.paths) {
-        let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
-        // The base `d` (what a static renderer shows, and where a `to`
-        // animation starts) is the first keyframe's data too: its
-        // collapsed sub-paths in whole pixels draw nothing either way.
-        let p = item_path(a).set("d", da.clone());
-        if da == db {
-            return g.add(p);
+        let InPlace {
+            moving: (a, b),
+            fading_out,
+            fading_in,
+        } = in_place(a, b);
+        if !a.paths.is_empty() {
+            let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
+            // The base `d` (what a static renderer shows, and where a `to`
+            // animation starts) is the first keyframe's data too: its
+            // collapsed sub-paths in whole pixels draw nothing either way.
+            let p = item_path(&a).set("d", da.clone());
+            g = if da == db {
+                g.add(p)
+            } else {
+                g.add(p.add(animate("d", &da, &db, t)))
+            };
         }
-        return g.add(p.add(animate("d", &da, &db, t)));
+        return cross_fade(fading_out.as_ref(), fading_in.as_ref(), t, g);
     }
-    let fade_out = item_path(a).add(animate("opacity", &opacity_str(a.opacity), "0", t));
-    let fade_in =
-        item_path(b)
-            .set("opacity", "0")
-            .add(animate("opacity", "0", &opacity_str(b.opacity), t));
-    g.add(fade_out).add(fade_in)
+    cross_fade(Some(a), Some(b), t, g)
+}
+
+/// `a` fading out and `b` fading in, each staying where it is.
+fn cross_fade(a: Option<&Item>, b: Option<&Item>, t: Clock, mut g: Group) -> Group {
+    if let Some(a) = a {
+        for p in still_paths(a) {
+            g = g.add(p.add(animate("opacity", &opacity_str(a.opacity), "0", t)));
+        }
+    }
+    if let Some(b) = b {
+        for p in still_paths(b) {
+            g = g.add(p.set("opacity", "0").add(animate(
+                "opacity",
+                "0",
+                &opacity_str(b.opacity),
+                t,
+            )));
+        }
+    }
+    g
+}
+
+/// The paths that draw an item which does not move: a fill's circles of
+/// one radius as a stroke of that width through zero-length sub-paths
+/// with round caps (which SVG draws as discs: `m12.3 4.5 0 0`, a fifth of
+/// a circle's four cubics) when that is shorter, and the rest as they are.
+/// A circle here is what [`SubPath::circle`] makes: the styled dots.
+fn still_paths(item: &Item) -> Vec<svg::node::element::Path> {
+    if !matches!(item.paint, Paint::Fill { .. }) {
+        return vec![item_path(item)];
+    }
+    let mut rest = Item {
+        paths: Vec::new(),
+        ..item.clone()
+    };
+    // Circles by radius in hundredths of a pixel (the width is written
+    // so), in order of first appearance.
+    let mut by_radius: Vec<(i64, Vec<SubPath>)> = Vec::new();
+    for sp in &item.paths {
+        match sp.as_circle() {
+            Some((c, r)) => {
+                let key = (r as f64 * 100.0).round() as i64;
+                let dot = SubPath::from_points(&[c, c], false).expect("two points");
+                match by_radius.iter_mut().find(|(k, _)| *k == key) {
+                    Some((_, v)) => v.push(dot),
+                    None => by_radius.push((key, vec![dot])),
+                }
+            }
+            None => rest.paths.push(sp.clone()),
+        }
+    }
+    let mut out = Vec::new();
+    for (key, dots) in by_radius {
+        let discs = Item {
+            paths: dots,
+            paint: Paint::Stroke {
+                width: key as f32 / 50.0,
+                cap: LineCap::Round,
+                join: LineJoin::Round,
+            },
+            ..item.clone()
+        };
+        let as_fill = Item {
+            paths: discs
+                .paths
+                .iter()
+                .map(|d| SubPath::circle(d.start, key as f32 / 100.0))
+                .collect(),
+            ..item.clone()
+        };
+        let (p, q) = (item_path(&discs), item_path(&as_fill));
+        out.push(if p.to_string().len() < q.to_string().len() {
+            p
+        } else {
+            q
+        });
+    }
+    if !rest.paths.is_empty() {
+        out.push(item_path(&rest));
+    }
+    out
+}
+
+/// A filled sub-path at most this many pixels across that grows from a
+/// point inside it (or shrinks to one) is written as a fade.
+const FADE_SIZE: f32 = 4.0;
+
+/// An item pair split into the sub-paths that move and those that only
+/// grow or shrink where they are.
+struct InPlace {
+    /// The sub-paths that move, at both ends.
+    moving: (Item, Item),
+    /// Small shapes of `a` that shrink to a point inside them, as `a` draws them.
+    fading_out: Option<Item>,
+    /// Small shapes of `b` that grow from a point inside them, as `b` draws them.
+    fading_in: Option<Item>,
+}
+
+/// Splits off the small filled shapes that only shrink to a point inside
+/// them or grow from one (a dot where a torn line fades, or a freckle
+/// that one portrait has and the other lacks). Interpolated, such a shape
+/// is scaled about that point; a fade of a shape a few pixels wide looks
+/// the same and needs no second keyframe, which for a collapsed dot is
+/// four cubics of zeros. Fills only: a stroked point still draws its caps.
+fn in_place(a: &Item, b: &Item) -> InPlace {
+    let fill = matches!(a.paint, Paint::Fill { .. }) && matches!(b.paint, Paint::Fill { .. });
+    let (mut ma, mut mb) = (a.clone(), b.clone());
+    ma.paths.clear();
+    mb.paths.clear();
+    let (mut out, mut inn) = (ma.clone(), mb.clone());
+    for (x, y) in a.paths.iter().zip(&b.paths) {
+        if fill && shrinks_to(x, y) {
+            out.paths.push(x.clone());
+        } else if fill && shrinks_to(y, x) {
+            inn.paths.push(y.clone());
+        } else {
+            ma.paths.push(x.clone());
+            mb.paths.push(y.clone());
+        }
+    }
+    let some = |i: Item| (!i.paths.is_empty()).then_some(i);
+    InPlace {
+        moving: (ma, mb),
+        fading_out: some(out),
+        fading_in: some(inn),
+    }
+}
+
+/// Whether `shape`, a closed sub-path at most [`FADE_SIZE`] across, turns
+/// into `point`: every point of it at one place inside `shape`'s bounds.
+fn shrinks_to(shape: &SubPath, point: &SubPath) -> bool {
+    let c = point.start;
+    let same = |p: Point| (p[0] - c[0]).abs() < 1e-3 && (p[1] - c[1]).abs() < 1e-3;
+    if !shape.closed || shape.encloses_nothing() || !point.points().all(same) {
+        return false;
+    }
+    let (mut lo, mut hi) = (shape.start, shape.start);
+    for p in shape.points() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (0..2).all(|k| hi[k] - lo[k] <= FADE_SIZE && lo[k] <= c[k] && c[k] <= hi[k])
 }
 
 /// The path data of one keyframe of a morphing path: tenths of a pixel,
@@ -401,7 +551,8 @@ pub fn animated_svg(legs: &[Vec<MorphPart>], t: Timing) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::drawing::{LineCap, LineJoin};
+    use crate::render::drawing::path_data;
+    use usvg::roxmltree;
 
     fn stroke(y: f32, opacity: f32) -> Item {
         Item {
@@ -449,6 +600,144 @@ mod tests {
                 .collect::<String>()
         };
         assert_eq!(commands(&keyframe_data(&[collapsed])), commands(&fine));
+    }
+
+    fn dot(c: [f32; 2], r: f32) -> Item {
+        Item {
+            paths: vec![SubPath::circle(c, r)],
+            paint: Paint::Fill { even_odd: false },
+            ..stroke(0.0, 1.0)
+        }
+    }
+
+    fn one_layer(items: Vec<Item>) -> Drawing {
+        Drawing {
+            width: 40,
+            height: 20,
+            paper: [255, 255, 255],
+            layers: vec![crate::render::drawing::Layer {
+                id: "base".into(),
+                items,
+            }],
+        }
+    }
+
+    /// A dot that shrinks to its centre (or grows from it) is not
+    /// interpolated but fades where it is, drawn as a round cap; a dot
+    /// that travels, a dot that shrinks to a point outside it, and a large
+    /// shape keep their `d` animation.
+    #[test]
+    fn dots_that_grow_or_shrink_in_place_fade() {
+        let big = |r| Item {
+            paths: vec![SubPath::circle([20.0, 10.0], r)],
+            ..dot([0.0, 0.0], 1.0)
+        };
+        let a = one_layer(vec![
+            dot([3.0, 4.0], 0.7),
+            dot([5.0, 4.0], 0.7),
+            dot([9.0, 9.0], 0.0),
+            dot([12.0, 3.0], 0.7),
+            dot([15.0, 3.0], 0.7),
+            big(6.0),
+        ]);
+        let b = one_layer(vec![
+            dot([3.0, 4.0], 0.0),
+            dot([5.0, 4.0], 0.0),
+            dot([9.0, 9.0], 0.7),
+            dot([13.0, 3.0], 0.7), // travels
+            dot([18.0, 3.0], 0.0), // vanishes away from itself
+            big(0.0),
+        ]);
+        let svg = animated_svg(
+            &[vec![(a, b, None)]],
+            Timing {
+                seconds: 1.0,
+                repeat: RepeatMode::Loop,
+            },
+        );
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let paths: Vec<_> = doc
+            .descendants()
+            .filter(|e| e.has_tag_name("path"))
+            .collect();
+        let animated = |p: &roxmltree::Node<'_, '_>, attr: &str| {
+            p.children()
+                .any(|c| c.attribute("attributeName") == Some(attr))
+        };
+        let moving: Vec<_> = paths.iter().filter(|p| animated(p, "d")).collect();
+        assert_eq!(moving.len(), 1, "{svg}");
+        assert_eq!(moving[0].attribute("d").unwrap().matches('m').count(), 3);
+        let fades: Vec<_> = paths.iter().filter(|p| animated(p, "opacity")).collect();
+        assert_eq!(fades.len(), 2, "{svg}");
+        // The two vanishing dots, as discs of their width.
+        assert_eq!(fades[0].attribute("d"), Some("m3 4 0 0m2 0 0 0"));
+        assert_eq!(fades[0].attribute("stroke-width"), Some("1.4"));
+        assert_eq!(fades[0].attribute("stroke-linecap"), Some("round"));
+        assert_eq!(fades[0].attribute("opacity"), None);
+        // A lone dot is shorter as its circle.
+        assert_eq!(fades[1].attribute("opacity"), Some("0"));
+        assert_eq!(fades[1].attribute("fill"), Some("#000"));
+        assert_eq!(
+            fades[1].attribute("d").map(str::to_string),
+            Some(path_data(&[SubPath::circle([9.0, 9.0], 0.7)]))
+        );
+    }
+
+    /// Only what `SubPath::circle` made reads as a circle.
+    #[test]
+    fn circles_are_told_from_other_shapes() {
+        let c = SubPath::circle([3.5, -2.0], 0.7);
+        let (at, r) = c.as_circle().unwrap();
+        assert!((at[0] - 3.5).abs() < 1e-6 && (at[1] + 2.0).abs() < 1e-6);
+        assert!((r - 0.7).abs() < 1e-6);
+        assert_eq!(SubPath::circle([1.0, 1.0], 0.0).as_circle(), None);
+        let mut squashed = c.clone();
+        if let Some(crate::render::drawing::Seg::Cubic(_, _, p)) = squashed.segs.get_mut(0) {
+            p[1] += 0.1;
+        }
+        assert_eq!(squashed.as_circle(), None);
+        let mut open = c.clone();
+        open.closed = false;
+        assert_eq!(open.as_circle(), None);
+        let square = SubPath::from_points(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], true);
+        assert_eq!(square.unwrap().as_circle(), None);
+    }
+
+    /// The round caps of zero-length sub-paths paint the discs that the
+    /// circles do, as resvg renders them.
+    #[test]
+    fn round_dots_render_as_their_circles() {
+        let render = |p: svg::node::element::Path| {
+            let svg = Document::new()
+                .set("width", 24)
+                .set("height", 12)
+                .add(p)
+                .to_string();
+            let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
+            let mut pixmap = tiny_skia::Pixmap::new(24, 12).unwrap();
+            resvg::render(
+                &tree,
+                tiny_skia::Transform::identity(),
+                &mut pixmap.as_mut(),
+            );
+            pixmap
+                .pixels()
+                .iter()
+                .map(|p| p.alpha() as f32 / 255.0)
+                .collect::<Vec<_>>()
+        };
+        let centres = [[4.3, 4.0], [11.0, 6.5], [18.2, 7.1], [19.0, 7.6]];
+        let circles = Item {
+            paths: centres.iter().map(|&c| SubPath::circle(c, 1.5)).collect(),
+            ..dot([0.0, 0.0], 1.0)
+        };
+        let still = still_paths(&circles);
+        assert_eq!(still.len(), 1);
+        assert!(still[0].to_string().contains("stroke-linecap"));
+        let (discs, fill) = (render(still[0].clone()), render(item_path(&circles)));
+        let ink: f32 = fill.iter().sum();
+        let off: f32 = discs.iter().zip(&fill).map(|(a, b)| (a - b).abs()).sum();
+        assert!(ink > 20.0 && off < 0.03 * ink, "ink {ink}, off {off}");
     }
 
     #[test]

@@ -341,24 +341,6 @@ pub(crate) fn dot_radius(dot: &SceneDot, style: &Style) -> f32 {
     dot.weight.clamp(0.0, 1.0) * style.detail.dot_radius.max(FRECKLE_SIZE * dot.r)
 }
 
-/// A circle of radius `r` as four cubics.
-fn circle(c: Point, r: f32) -> SubPath {
-    const K: f32 = 0.552_284_8;
-    let p = |dx: f32, dy: f32| [c[0] + dx, c[1] + dy];
-    let quarter = |a: Point, b: Point, e: Point| (a, b, e);
-    let segs = [
-        quarter(p(r, K * r), p(K * r, r), p(0.0, r)),
-        quarter(p(-K * r, r), p(-r, K * r), p(-r, 0.0)),
-        quarter(p(-r, -K * r), p(-K * r, -r), p(0.0, -r)),
-        quarter(p(K * r, -r), p(r, -K * r), p(r, 0.0)),
-    ];
-    SubPath {
-        start: p(r, 0.0),
-        segs: segs.iter().map(|&(a, b, e)| Seg::Cubic(a, b, e)).collect(),
-        closed: true,
-    }
-}
-
 /// Hatch lines inside the regions (even-odd) at `angle` degrees, `spacing`
 /// pixels apart, as two-point sub-paths.
 fn hatch_lines(regions: &[&Region], angle: f32, spacing: f32) -> Vec<SubPath> {
@@ -746,7 +728,7 @@ fn stroke_layers(scene: &Scene, style: &Style) -> (Vec<Layer>, usize) {
         if style.detail.dots != Dots::None {
             for dot in scene.dots.iter().filter(|d| d.window == window) {
                 items.push(Item {
-                    paths: vec![circle(dot.at, dot_radius(dot, style))],
+                    paths: vec![SubPath::circle(dot.at, dot_radius(dot, style))],
                     paint: Paint::Fill { even_odd: false },
                     color: rgb(style.detail.color),
                     opacity: style.detail.intensity,
