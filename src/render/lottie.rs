@@ -23,8 +23,8 @@
 
 use serde::{Serialize, Serializer};
 
-use super::drawing::{same_structure, Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
-use super::smil::{merged, MorphPart, RepeatMode};
+use super::drawing::{Drawing, Item, LineCap, LineJoin, Paint, Seg, SubPath};
+use super::smil::{merged, plan, MorphPart, RepeatMode};
 
 /// Timing of a Lottie animation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -501,45 +501,45 @@ fn still_group(item: &Item, o: Scalar, c: Clock, fit: Fit) -> Shape {
 
 /// The groups of one item pair, in drawing order (bottom first).
 fn item_groups(a: &Item, b: &Item, c: Clock, fit: Fit, out: &mut Vec<Shape>) {
-    if same_structure(&a.paths, &b.paths) {
-        let mut it: Vec<Shape> = a
-            .paths
-            .iter()
-            .zip(&b.paths)
-            .map(|(pa, pb)| {
-                let fold = returns_to_start(pa) && returns_to_start(pb);
-                let (ba, bb) = (bezier(pa, fold, fit.at(pa)), bezier(pb, fold, fit.at(pb)));
-                Shape::Path {
-                    ks: if ba == bb {
-                        fixed(ba)
-                    } else {
-                        tween(c, [ba], [bb], true)
-                    },
-                }
-            })
-            .collect();
-        it.push(paint(a, b, c, fit));
-        it.push(Shape::Tr(Transform::with_opacity(fixed(Num(100.0)))));
-        out.push(Shape::Group { it });
-        return;
+    // As in the animated SVG: what moves is keyed, what stays fades.
+    let plan = plan(a, b);
+    if let Some((a, b)) = &plan.moving {
+        out.push(moving_group(a, b, c, fit));
     }
-    // Different structure: a fades out while b fades in over it.
-    if !a.paths.is_empty() {
-        out.push(still_group(
-            a,
-            tween(c, [Num(100.0)], [Num(0.0)], false),
-            c,
-            fit,
-        ));
+    let ends = [
+        (plan.fading_out, [100.0, 0.0]),
+        (plan.fading_in, [0.0, 100.0]),
+    ];
+    for (item, [from, to]) in ends {
+        if let Some(item) = item {
+            let o = tween(c, [Num(from)], [Num(to)], false);
+            out.push(still_group(&item, o, c, fit));
+        }
     }
-    if !b.paths.is_empty() {
-        out.push(still_group(
-            b,
-            tween(c, [Num(0.0)], [Num(100.0)], false),
-            c,
-            fit,
-        ));
-    }
+}
+
+/// The group of an item pair of one structure, its paths keyed from `a`'s
+/// to `b`'s.
+fn moving_group(a: &Item, b: &Item, c: Clock, fit: Fit) -> Shape {
+    let mut it: Vec<Shape> = a
+        .paths
+        .iter()
+        .zip(&b.paths)
+        .map(|(pa, pb)| {
+            let fold = returns_to_start(pa) && returns_to_start(pb);
+            let (ba, bb) = (bezier(pa, fold, fit.at(pa)), bezier(pb, fold, fit.at(pb)));
+            Shape::Path {
+                ks: if ba == bb {
+                    fixed(ba)
+                } else {
+                    tween(c, [ba], [bb], true)
+                },
+            }
+        })
+        .collect();
+    it.push(paint(a, b, c, fit));
+    it.push(Shape::Tr(Transform::with_opacity(fixed(Num(100.0)))));
+    Shape::Group { it }
 }
 
 /// The shape layers of one copy of one leg, in drawing order (bottom
@@ -838,6 +838,37 @@ mod tests {
 
     fn parse(s: &str) -> serde_json::Value {
         serde_json::from_str(s).unwrap()
+    }
+
+    /// A dot that shrinks to its centre is a still path whose group fades
+    /// out, not a path keyed to a collapsed circle; a dot that travels is
+    /// keyed.
+    #[test]
+    fn a_dot_that_shrinks_in_place_fades() {
+        let dot = |c: [f32; 2], r: f32| Item {
+            paths: vec![SubPath::circle(c, r)],
+            paint: Paint::Fill { even_odd: false },
+            opacity: 1.0,
+            ..stroke(&[[0.0, 0.0]])
+        };
+        let a = drawing(vec![dot([5.0, 5.0], 0.7), dot([12.0, 5.0], 0.7)]);
+        let b = drawing(vec![dot([5.0, 5.0], 0.0), dot([15.0, 6.0], 0.7)]);
+        let doc = parse(&lottie_json(
+            &[vec![(a, b, None)]],
+            timing(30, RepeatMode::Loop),
+        ));
+        let ps = paths(&doc);
+        assert_eq!(ps.len(), 2);
+        let keyed = |ks: &serde_json::Value| ks["a"] == 1;
+        assert_eq!(ps.iter().filter(|(_, ks)| keyed(ks)).count(), 1);
+        let still = ps.iter().find(|(_, ks)| !keyed(ks)).unwrap().1;
+        assert_eq!(still["k"]["v"].as_array().unwrap().len(), 4);
+        // Its group's opacity runs from 100 to 0.
+        let text = serde_json::to_string(&doc).unwrap();
+        assert!(
+            text.contains(r#""s":[100]"#) && text.contains(r#""s":[0]"#),
+            "{text}"
+        );
     }
 
     #[test]

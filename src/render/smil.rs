@@ -205,30 +205,22 @@ fn opacity_str(v: f32) -> String {
     s
 }
 
-/// The item, its path animated from `a` to `b` when their structure
-/// matches; otherwise both, cross-fading.
+/// The item's paths animated from `a` to `b`, as [`plan`] has them.
 fn morph_item(a: &Item, b: &Item, t: Clock, mut g: Group) -> Group {
-    if same_structure(&a.paths, &b.paths) {
-        let InPlace {
-            moving: (a, b),
-            fading_out,
-            fading_in,
-        } = in_place(a, b);
-        if !a.paths.is_empty() {
-            let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
-            // The base `d` (what a static renderer shows, and where a `to`
-            // animation starts) is the first keyframe's data too: its
-            // collapsed sub-paths in whole pixels draw nothing either way.
-            let p = item_path(&a).set("d", da.clone());
-            g = if da == db {
-                g.add(p)
-            } else {
-                g.add(p.add(animate("d", &da, &db, t)))
-            };
-        }
-        return cross_fade(fading_out.as_ref(), fading_in.as_ref(), t, g);
+    let plan = plan(a, b);
+    if let Some((a, b)) = plan.moving {
+        let (da, db) = rayon::join(|| keyframe_data(&a.paths), || keyframe_data(&b.paths));
+        // The base `d` (what a static renderer shows, and where a `to`
+        // animation starts) is the first keyframe's data too: its
+        // collapsed sub-paths in whole pixels draw nothing either way.
+        let p = item_path(&a).set("d", da.clone());
+        g = if da == db {
+            g.add(p)
+        } else {
+            g.add(p.add(animate("d", &da, &db, t)))
+        };
     }
-    cross_fade(Some(a), Some(b), t, g)
+    cross_fade(plan.fading_out.as_ref(), plan.fading_in.as_ref(), t, g)
 }
 
 /// `a` fading out and `b` fading in, each staying where it is.
@@ -316,29 +308,41 @@ fn still_paths(item: &Item) -> Vec<svg::node::element::Path> {
 /// point inside it (or shrinks to one) is written as a fade.
 const FADE_SIZE: f32 = 4.0;
 
-/// An item pair split into the sub-paths that move and those that only
-/// grow or shrink where they are.
-struct InPlace {
-    /// The sub-paths that move, at both ends.
-    moving: (Item, Item),
-    /// Small shapes of `a` that shrink to a point inside them, as `a` draws them.
-    fading_out: Option<Item>,
-    /// Small shapes of `b` that grow from a point inside them, as `b` draws them.
-    fading_in: Option<Item>,
+/// How an item pair is animated: the sub-paths that move, and those that
+/// fade where they are.
+pub(crate) struct Plan {
+    /// The sub-paths that move, at both ends (none when the pair's
+    /// structures differ, or nothing moves).
+    pub moving: Option<(Item, Item)>,
+    /// What of `a` fades out where it is, as `a` draws it.
+    pub fading_out: Option<Item>,
+    /// What of `b` fades in where it is, as `b` draws it.
+    pub fading_in: Option<Item>,
 }
 
-/// Splits off the small filled shapes that only shrink to a point inside
-/// them or grow from one (a dot where a torn line fades, or a freckle
-/// that one portrait has and the other lacks). Interpolated, such a shape
-/// is scaled about that point; a fade of a shape a few pixels wide looks
-/// the same and needs no second keyframe, which for a collapsed dot is
-/// four cubics of zeros. Fills only: a stroked point still draws its caps.
-fn in_place(a: &Item, b: &Item) -> InPlace {
+/// How `a` becomes `b`. Paths of one structure ([`same_structure`])
+/// interpolate, but for the small filled shapes that only shrink to a point
+/// inside them or grow from one (a dot where a torn line fades, a freckle
+/// that one portrait has and the other lacks): interpolated, such a shape
+/// is scaled about that point, and a fade of a shape a few pixels wide
+/// looks the same and needs no second keyframe, which for a collapsed dot
+/// is four cubics of zeros. Fills only: a stroked point still draws its
+/// caps. Paths of different structures cross-fade whole.
+pub(crate) fn plan(a: &Item, b: &Item) -> Plan {
+    let some = |i: Item| (!i.paths.is_empty()).then_some(i);
+    if !same_structure(&a.paths, &b.paths) {
+        return Plan {
+            moving: None,
+            fading_out: some(a.clone()),
+            fading_in: some(b.clone()),
+        };
+    }
     let fill = matches!(a.paint, Paint::Fill { .. }) && matches!(b.paint, Paint::Fill { .. });
-    let (mut ma, mut mb) = (a.clone(), b.clone());
-    ma.paths.clear();
-    mb.paths.clear();
-    let (mut out, mut inn) = (ma.clone(), mb.clone());
+    let empty = |i: &Item| Item {
+        paths: Vec::new(),
+        ..i.clone()
+    };
+    let (mut ma, mut mb, mut out, mut inn) = (empty(a), empty(b), empty(a), empty(b));
     for (x, y) in a.paths.iter().zip(&b.paths) {
         if fill && shrinks_to(x, y) {
             out.paths.push(x.clone());
@@ -349,9 +353,8 @@ fn in_place(a: &Item, b: &Item) -> InPlace {
             mb.paths.push(y.clone());
         }
     }
-    let some = |i: Item| (!i.paths.is_empty()).then_some(i);
-    InPlace {
-        moving: (ma, mb),
+    Plan {
+        moving: (!ma.paths.is_empty()).then_some((ma, mb)),
         fading_out: some(out),
         fading_in: some(inn),
     }
