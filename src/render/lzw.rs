@@ -17,7 +17,7 @@ const MAX_CODES: usize = 4096;
 /// Compresses `data` (every value below `1 << min_code_size`) into `out`,
 /// which is cleared first and reused. `min_code_size` is 2..=5; values
 /// outside the alphabet are masked into it. `table` is scratch, reused
-/// between calls. Cost: O(len) time, a 256 KB table.
+/// between calls. Cost: O(len) time, a 256 KB table (zeroed once a call).
 pub fn compress(data: &[u8], min_code_size: u8, table: &mut Vec<u16>, out: &mut Vec<u8>) {
     let min = min_code_size.clamp(2, 5);
     let alphabet = 1usize << min;
@@ -36,6 +36,7 @@ pub fn compress(data: &[u8], min_code_size: u8, table: &mut Vec<u16>, out: &mut 
         next: clear + 2,
         width: min as u32 + 1,
         runs: (0..clear).map(|s| vec![s]).collect(),
+        added: vec![0; MAX_CODES],
     };
     bits.put(clear, dict.width);
     let Some((&first, rest)) = data.split_first() else {
@@ -116,17 +117,25 @@ struct Dict<'t> {
     /// the dictionary holds them (a run's entries only ever grow by one
     /// more of the symbol, so they are always the first n).
     runs: Vec<Vec<u16>>,
+    /// By code, the index in `table` where that code was added: a clear
+    /// zeroes only the cells of the codes given since the last (at most
+    /// 4094) instead of the whole 256 KB table, which a frame's data fills
+    /// and clears a dozen times.
+    added: Vec<u32>,
 }
 
 impl Dict<'_> {
     /// Writes `cur`, the longest match, and adds it followed by `sym` as
     /// the next code, returned; when the dictionary is full, starts it over
     /// instead (`None`).
+    #[inline]
     fn write_and_grow(&mut self, bits: &mut BitWriter, cur: u16, sym: u8) -> Option<u16> {
         bits.put(cur, self.width);
         if (self.next as usize) < MAX_CODES {
             let code = self.next;
-            self.table[cur as usize * self.alphabet + sym as usize] = code;
+            let at = cur as usize * self.alphabet + sym as usize;
+            self.table[at] = code;
+            self.added[code as usize] = at as u32;
             self.next += 1;
             // The decoder adds its entry one code later than we do, so it
             // widens when the code after next would not fit.
@@ -135,14 +144,24 @@ impl Dict<'_> {
             }
             Some(code)
         } else {
-            let clear = self.alphabet as u16;
-            bits.put(clear, self.width);
-            self.table.fill(0);
-            self.width = self.min as u32 + 1;
-            self.next = clear + 2;
-            self.runs.iter_mut().for_each(|r| r.truncate(1));
+            self.restart(bits);
             None
         }
+    }
+
+    /// Writes a clear code and empties the dictionary (all its codes are
+    /// taken). Once every 4000 codes or so: kept out of the loop.
+    #[cold]
+    #[inline(never)]
+    fn restart(&mut self, bits: &mut BitWriter) {
+        let clear = self.alphabet as u16;
+        bits.put(clear, self.width);
+        for &at in &self.added[clear as usize + 2..] {
+            self.table[at as usize] = 0;
+        }
+        self.width = self.min as u32 + 1;
+        self.next = clear + 2;
+        self.runs.iter_mut().for_each(|r| r.truncate(1));
     }
 }
 
