@@ -499,7 +499,17 @@ fn the_last_frame_is_b_aligned_and_nothing_outside_it() {
     use linemorph::render::paint::to_rgb;
     use linemorph::render::styling::style_scene;
     let dir = scratch("ends");
-    let (a, b) = (sample("woman_crying.png"), sample("woman_smile.png"));
+    // B is her smile seen closer: its centre enlarged 1.25 times, so that
+    // its face is larger than A's and its photo lands inside A's frame.
+    let a = sample("woman_crying.png");
+    let b = dir.join("closer.png");
+    let smile = image::open(sample("woman_smile.png")).unwrap().to_rgb8();
+    let (sw, sh) = smile.dimensions();
+    let (cw, ch) = (sw * 4 / 5, sh * 4 / 5);
+    let centre = image::imageops::crop_imm(&smile, (sw - cw) / 2, (sh - ch) / 2, cw, ch).to_image();
+    image::imageops::resize(&centre, sw, sh, image::imageops::FilterType::CatmullRom)
+        .save(&b)
+        .unwrap();
     let folder = dir.join("f/");
     ok(&[
         os("animate"),
