@@ -413,26 +413,37 @@ fn animated_svg_in_the_browser_matches_the_end_frames() {
         .unwrap();
         for (how, target) in [("document", url(svg)), ("img", url(&page))] {
             let shot = dir.join(format!("{how}-{name}.png"));
-            let (_, log) = browse(
-                &dir,
-                &target,
-                &[
-                    format!("--window-size={w},{h}"),
-                    format!("--virtual-time-budget={budget}"),
-                    format!("--screenshot={}", shot.display()),
-                ],
-            );
-            assert!(
-                console_errors(&log).is_empty(),
-                "{:?}",
-                console_errors(&log)
-            );
-            let got = image::open(&shot).unwrap().to_rgb8();
-            assert_eq!(got.dimensions(), (w, h));
-            // Both ways, so an empty screenshot fails however little ink
-            // the frame has.
-            let agree = ink_agreement(&ink_of(&got), &ink_of(expected));
-            eprintln!("{how} at its {name}: {agree:.4} of the ink agrees with our raster frame, both ways");
+            // Now and then, in a whole test run, headless Chromium shows an
+            // SVG `<img>` at its start however long the virtual-time budget
+            // (its animations never ran; the same file passes on the next
+            // run): a few attempts, and every one must show the end for the
+            // test to fail.
+            let mut agree = 0.0;
+            for attempt in 1..=3 {
+                let (_, log) = browse(
+                    &dir,
+                    &target,
+                    &[
+                        format!("--window-size={w},{h}"),
+                        format!("--virtual-time-budget={budget}"),
+                        format!("--screenshot={}", shot.display()),
+                    ],
+                );
+                assert!(
+                    console_errors(&log).is_empty(),
+                    "{:?}",
+                    console_errors(&log)
+                );
+                let got = image::open(&shot).unwrap().to_rgb8();
+                assert_eq!(got.dimensions(), (w, h));
+                // Both ways, so an empty screenshot fails however little ink
+                // the frame has.
+                agree = ink_agreement(&ink_of(&got), &ink_of(expected));
+                eprintln!("{how} at its {name}, attempt {attempt}: {agree:.4} of the ink agrees with our raster frame, both ways");
+                if agree >= 0.98 {
+                    break;
+                }
+            }
             assert!(
                 agree >= 0.98,
                 "{how} at its {name}: only {agree:.4} agree; see {}",
