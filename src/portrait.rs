@@ -851,6 +851,7 @@ pub fn line_params(style: &Style) -> LineParams {
         tau_low: l.tau_low.max(l.tau),
         passes: l.passes as usize,
         nose_rho: l.nose_rho,
+        brow_rho: l.brow_rho,
         lip_contrast: l.lip_contrast,
         min_contrast: l.min_contrast,
         ..LineParams::default()

@@ -23,7 +23,9 @@ const GROUPS: [&str; 5] = ["eyes", "brows", "lips", "nose", "jaw"];
 const INK_BELOW: u8 = 128;
 
 /// Today's values per sample (line-drawing, as last measured: when the
-/// brows were first filled in), from which the bounds are
+/// brows got a ρ of their own; the astronaut's brows then lost three of
+/// their 20 points, the other five samples' gained one to three), from
+/// which the bounds are
 /// derived: mean features, the five groups in `GROUPS` order, specks, ink
 /// fraction.
 struct Today {
@@ -37,46 +39,46 @@ struct Today {
 const TODAY: [Today; 6] = [
     Today {
         photo: "astronaut.png",
-        features: 0.734,
-        groups: [0.781, 0.700, 0.800, 0.692, 0.694],
+        features: 0.704,
+        groups: [0.781, 0.550, 0.800, 0.692, 0.694],
         specks: 2,
-        ink: 0.225,
+        ink: 0.228,
     },
     Today {
         photo: "freckles.jpg",
-        features: 0.800,
-        groups: [0.938, 0.750, 0.900, 0.692, 0.722],
+        features: 0.830,
+        groups: [0.938, 0.900, 0.900, 0.692, 0.722],
         // The freckles, drawn as dots, are most of these.
         specks: 28,
-        ink: 0.107,
+        ink: 0.111,
     },
     Today {
         photo: "grace_hopper.jpg",
-        features: 0.785,
-        groups: [0.906, 0.750, 0.775, 0.769, 0.722],
+        features: 0.795,
+        groups: [0.906, 0.800, 0.775, 0.769, 0.722],
         specks: 11,
-        ink: 0.207,
+        ink: 0.219,
     },
     Today {
         photo: "woman_crying.png",
-        features: 0.730,
-        groups: [0.875, 0.800, 0.850, 0.846, 0.278],
+        features: 0.750,
+        groups: [0.875, 0.900, 0.850, 0.846, 0.278],
         specks: 6,
-        ink: 0.116,
+        ink: 0.122,
     },
     Today {
         photo: "woman_sad.png",
-        features: 0.828,
-        groups: [0.906, 0.850, 0.950, 0.769, 0.667],
+        features: 0.841,
+        groups: [0.969, 0.850, 0.950, 0.769, 0.667],
         specks: 1,
-        ink: 0.121,
+        ink: 0.126,
     },
     Today {
         photo: "woman_smile.png",
-        features: 0.708,
-        groups: [0.719, 0.850, 0.750, 0.692, 0.528],
-        specks: 16,
-        ink: 0.141,
+        features: 0.728,
+        groups: [0.719, 0.950, 0.750, 0.692, 0.528],
+        specks: 17,
+        ink: 0.144,
     },
 ];
 

@@ -40,7 +40,7 @@ use super::lips::lip_toned;
 use super::outline::{fill_small_holes, trace_outlines, Contour};
 use super::teeth::teeth_filled;
 use super::track::{chain_length, track};
-use super::zones::{brow_zones, mouth_zone, nose_zone};
+use super::zones::{brow_zones, mouth_zone, nose_zone, Zone};
 use crate::face::Rect;
 use crate::raster::dt::feature_transform;
 use crate::raster::edges::gaussian_blur;
@@ -83,6 +83,11 @@ pub struct LineParams {
     /// nearer to one) than the rest of the face. Equal to `fdog.rho`, the nose is
     /// filtered as the rest.
     pub nose_rho: f32,
+    /// ρ on the brows ([`super::zones::brow_zones`]): a brow's upper edge
+    /// fades into the forehead, and a fair or thin brow is a faint band,
+    /// so that at the face's ρ only its lower edge, or nothing, is drawn.
+    /// Equal to `fdog.rho`, the brows are filtered as the rest.
+    pub brow_rho: f32,
     /// Grey levels the lips are darkened by at their reddest, where the
     /// photo's redness is given ([`super::lips::lip_toned`] in
     /// [`super::zones::mouth_zone`]); 0 reads luma alone.
@@ -137,6 +142,7 @@ impl Default for LineParams {
             background_contrast: 3.0,
             coarse: true,
             nose_rho: 0.998,
+            brow_rho: 0.995,
             lip_contrast: 48.0,
             min_contrast: 58.0,
         }
@@ -263,18 +269,21 @@ pub fn line_layer(
     // soft shading edges: they are drawn with a smaller contrast floor than
     // the rest of the face, where the same floor would draw every crease
     // and shading contour of the skin.
-    let rho_map = (params.nose_rho != params.fdog.rho)
-        .then(|| nose_zone(face, eyes))
-        .flatten()
-        .map(|zone| {
-            zone.map(
-                params.fdog.rho,
-                params.nose_rho,
-                unit,
-                ww as usize,
-                wh as usize,
-            )
-        });
+    // The nose's and the brows' soft edges are filtered with their own ρ:
+    // a per-pixel map, blended across each zone's soft edge.
+    let mut zones = Vec::new();
+    if params.nose_rho != params.fdog.rho {
+        zones.extend(nose_zone(face, eyes).map(|z| (z, params.nose_rho)));
+    }
+    if params.brow_rho != params.fdog.rho {
+        zones.extend(
+            brow_zones(face, eyes)
+                .into_iter()
+                .map(|z| (z, params.brow_rho)),
+        );
+    }
+    let rho_map = (!zones.is_empty())
+        .then(|| rho_map(&zones, params.fdog.rho, unit, ww as usize, wh as usize));
     let first = Fdog::with_rho(&work, &flow, &params.fdog, rho_map.as_ref());
     let mut he = first.he.clone();
     let mut ink = lines_of(&he);
@@ -476,6 +485,18 @@ pub fn line_layer(
 /// line, a brow, the mouth) draw wide bands.
 pub fn band_strength(depth: f32) -> f32 {
     ((2.0 * depth - 1.0) / 4.0).clamp(0.0, 1.0)
+}
+
+/// ρ per working pixel (`unit` photo pixels each, `w × h` of them): `base`,
+/// moved to each zone's own ρ by the zone's weight there (the zones do not
+/// overlap). Cost: O(w·h·zones).
+fn rho_map(zones: &[(Zone, f32)], base: f32, unit: f32, w: usize, h: usize) -> GrayF {
+    GrayF::from_fn(w, h, |x, y| {
+        let (px, py) = ((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
+        zones
+            .iter()
+            .fold(base, |v, (z, r)| v + z.weight(px, py) * (r - base))
+    })
 }
 
 /// Whether a working pixel lies on the face: inside the ellipse inscribed
@@ -1049,6 +1070,51 @@ mod tests {
         assert!(near(112.0, 225.0) && near(208.0, 225.0), "{points:?}");
     }
 
+    /// A face box 200 px wide at (60, 40) on a 320-px photo, with its two
+    /// eye windows where the box puts them, for the tests of the zones
+    /// placed by the eyes.
+    fn zoned_face() -> (Rect, [Rect; 2]) {
+        let eye = |x| Rect {
+            x,
+            y: 80,
+            w: 80,
+            h: 60,
+        };
+        let face = Rect {
+            x: 60,
+            y: 40,
+            w: 200,
+            h: 200,
+        };
+        (face, [eye(170), eye(70)])
+    }
+
+    /// Checks that of two equal marks on `img` (on [`zoned_face`]), the one
+    /// in a zone with its own ρ is drawn and the other not, and that with
+    /// `plain` (that ρ set to the face's) neither is: `near(p, in_zone)`
+    /// tells the points of each mark.
+    fn drawn_only_with_the_zones_rho(
+        img: &GrayImage,
+        plain: LineParams,
+        near: impl Fn(&Point, bool) -> bool,
+    ) {
+        let (face, eyes) = zoned_face();
+        let count = |layer: &LineLayer, in_zone: bool| {
+            layer
+                .lines
+                .iter()
+                .flat_map(|l| &l.points)
+                .filter(|p| near(p, in_zone))
+                .count()
+        };
+        let zoned = line_layer(img, None, face, &eyes, &as_given());
+        assert!(count(&zoned, true) >= 30, "{:?}", zoned.lines);
+        assert_eq!(count(&zoned, false), 0);
+        let flat = line_layer(img, None, face, &eyes, &plain);
+        assert_eq!(count(&flat, true), 0);
+        assert_eq!(count(&flat, false), 0);
+    }
+
     #[test]
     fn a_soft_crease_is_drawn_on_the_nose_and_not_on_the_cheek() {
         // Two equal faint creases, one on the nose, one on the cheek: 12
@@ -1063,45 +1129,50 @@ mod tests {
             let depth = 12.0 * (crease(x, y, 160.0) + crease(x, y, 90.0));
             image::Luma([(200.0 - depth).round() as u8])
         });
-        let face = Rect {
-            x: 60,
-            y: 40,
-            w: 200,
-            h: 200,
-        };
-        let eyes = [
-            Rect {
-                x: 170,
-                y: 80,
-                w: 80,
-                h: 60,
-            },
-            Rect {
-                x: 70,
-                y: 80,
-                w: 80,
-                h: 60,
-            },
-        ];
-        let drawn_at = |layer: &LineLayer, cx: f32| {
-            layer
-                .lines
-                .iter()
-                .flat_map(|l| &l.points)
-                .filter(|p| (p[0] - cx).abs() < 4.0 && (145.0..190.0).contains(&p[1]))
-                .count()
-        };
-        let nose = line_layer(&img, None, face, &eyes, &as_given());
-        assert!(drawn_at(&nose, 160.0) >= 30, "{:?}", nose.lines);
-        assert_eq!(drawn_at(&nose, 90.0), 0);
+        let nose_rho = as_given().fdog.rho;
         // With the nose filtered as the rest of the face, neither is drawn.
-        let plain = LineParams {
-            nose_rho: as_given().fdog.rho,
-            ..as_given()
+        drawn_only_with_the_zones_rho(
+            &img,
+            LineParams {
+                nose_rho,
+                ..as_given()
+            },
+            |p, nose| {
+                let cx = if nose { 160.0 } else { 90.0 };
+                (p[0] - cx).abs() < 4.0 && (145.0..190.0).contains(&p[1])
+            },
+        );
+    }
+
+    #[test]
+    fn a_faint_band_is_drawn_as_a_brow_above_an_eye_and_not_on_the_cheek() {
+        // Two equal faint bands, 14 grey levels deep and soft (σ 1.5 px)
+        // on light skin, as a thin fair brow is: one above the left eye, in
+        // its brow zone, one on the cheek below it. Drawn from 12 to 16
+        // levels deep; at 18 both are.
+        let depth = 14.0;
+        let band = |x: f32, y: f32, cy: f32| {
+            let along = (1.0 - ((x - 110.0).abs() - 25.0).max(0.0) / 3.0).clamp(0.0, 1.0);
+            along * (-(y - cy).powi(2) / (2.0 * 1.5 * 1.5)).exp()
         };
-        let flat = line_layer(&img, None, face, &eyes, &plain);
-        assert_eq!(drawn_at(&flat, 160.0), 0);
-        assert_eq!(drawn_at(&flat, 90.0), 0);
+        let img = GrayImage::from_fn(320, 320, |x, y| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            let d = depth * (band(x, y, 80.0) + band(x, y, 200.0));
+            image::Luma([(200.0 - d).round() as u8])
+        });
+        let brow_rho = as_given().fdog.rho;
+        // With the brows filtered as the rest of the face, neither is drawn.
+        drawn_only_with_the_zones_rho(
+            &img,
+            LineParams {
+                brow_rho,
+                ..as_given()
+            },
+            |p, brow| {
+                let cy = if brow { 80.0 } else { 200.0 };
+                (p[1] - cy).abs() < 4.0 && (90.0..130.0).contains(&p[0])
+            },
+        );
     }
 
     #[test]

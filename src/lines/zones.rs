@@ -3,7 +3,6 @@
 //! the face box ([`nose_zone`], [`mouth_zone`]).
 
 use crate::face::{Rect, EYE_SPACING};
-use crate::raster::GrayF;
 
 /// Where the nose is (photo pixels), with `d` the eyes' distance the face
 /// box assumes ([`EYE_SPACING`] of its width): below the midpoint of the
@@ -112,16 +111,6 @@ impl Zone {
             .max(self.y0 - y)
             .max(y - self.y1);
         (1.0 - out.max(0.0) / self.soft_edge()).clamp(0.0, 1.0)
-    }
-
-    /// A value per working pixel (`unit` photo pixels each, `w × h` of
-    /// them): `inside` in the zone, `base` outside, blended across the soft
-    /// edge. Cost: O(w·h).
-    pub fn map(&self, base: f32, inside: f32, unit: f32, w: usize, h: usize) -> GrayF {
-        GrayF::from_fn(w, h, |x, y| {
-            let m = self.weight((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
-            base + m * (inside - base)
-        })
     }
 
     /// The feather as [`Zone::weight`] and [`Zone::pixels`] read it: never

@@ -285,6 +285,10 @@ pub struct Lines {
     /// its soft wings and nostrils; equal to `rho`, the nose is filtered as
     /// the rest of the face. Default 0.998.
     pub nose_rho: f32,
+    /// ρ on the brows (above each eye), 0.5..=1: nearer 1 draws a brow's
+    /// soft upper edge and a faint brow; equal to `rho`, the brows are
+    /// filtered as the rest of the face. Default 0.995.
+    pub brow_rho: f32,
     /// How much darker the lips are drawn from by their redness, grey
     /// levels at their reddest, 0..=255: their outline, a change of hue
     /// more than of lightness, then becomes a line. 0 reads luma alone.
@@ -483,6 +487,7 @@ impl Default for Style {
                 sigma_m: 3.0,
                 rho: 0.99,
                 nose_rho: 0.998,
+                brow_rho: 0.995,
                 lip_contrast: 48.0,
                 min_contrast: 58.0,
                 tau: 0.5,
@@ -740,6 +745,7 @@ pub(super) static SPECS: &[Spec] = &[
     spec!(num "lines"."sigma_m", 0.5..=20.0 "px", lines.sigma_m),
     spec!(num "lines"."rho", 0.5..=1.0 "", lines.rho),
     spec!(num "lines"."nose_rho", 0.5..=1.0 "", lines.nose_rho),
+    spec!(num "lines"."brow_rho", 0.5..=1.0 "", lines.brow_rho),
     spec!(num "lines"."lip_contrast", 0.0..=255.0 "grey levels", lines.lip_contrast),
     spec!(num "lines"."min_contrast", 0.0..=128.0 "grey levels", lines.min_contrast),
     spec!(num "lines"."tau", 0.01..=1.0 "", lines.tau),
