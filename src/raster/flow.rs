@@ -103,8 +103,8 @@ fn tanh_unit(x: f32) -> f32 {
 
 /// The edge tangent flow of `img` (any intensity scale). Cost: the Sobel
 /// gradient plus `iterations × neighbours` multiply-adds per pixel, with
-/// `neighbours = 2(2μ + 1)` when separable (22 at μ = 5); three padded
-/// `f32` planes of scratch.
+/// `neighbours = 2(2μ + 1)` when separable (22 at μ = 5); two padded
+/// copies of its three `f32` planes as scratch.
 pub fn tangent_flow(img: &GrayF, params: &FlowParams) -> TangentFlow {
     let (w, h) = (img.width(), img.height());
     let g = Gradient::sobel(img);
@@ -148,13 +148,17 @@ pub fn tangent_flow(img: &GrayF, params: &FlowParams) -> TangentFlow {
             .collect();
         vec![disc]
     };
-    let mut pad = Padded::new(w, h, params.radius);
+    // Each pass reads one padded copy and writes the other's inside, so the
+    // tangents are copied in and out once, not once a pass.
+    let mut src = Padded::new(&flow, params.radius);
+    let mut dst = src.clone();
     for _ in 0..params.iterations {
         for offs in &offsets {
-            pad.load(&flow);
-            refine(&pad, offs, &mut flow);
+            refine(&src, offs, &mut dst);
+            std::mem::swap(&mut src, &mut dst);
         }
     }
+    src.store(&mut flow);
     flow
 }
 
@@ -166,7 +170,10 @@ const BLOCK: usize = 32;
 /// on the right, to a whole number of blocks), so the filter's neighbour
 /// lookups need no bounds tests; a zero tangent outside contributes
 /// nothing.
+#[derive(Clone)]
 struct Padded {
+    w: usize,
+    h: usize,
     r: usize,
     stride: usize,
     tx: Vec<f32>,
@@ -175,26 +182,41 @@ struct Padded {
 }
 
 impl Padded {
-    fn new(w: usize, h: usize, r: usize) -> Self {
+    fn new(f: &TangentFlow, r: usize) -> Self {
+        let (w, h) = (f.width, f.height);
         let stride = w.div_ceil(BLOCK) * BLOCK + 2 * r;
         let n = stride * (h + 2 * r);
-        Padded {
+        let mut p = Padded {
+            w,
+            h,
             r,
             stride,
             tx: vec![0.0; n],
             ty: vec![0.0; n],
             mag: vec![0.0; n],
+        };
+        for y in 0..h {
+            let at = p.row(y);
+            let src = y * w..(y + 1) * w;
+            p.tx[at..at + w].copy_from_slice(&f.tx[src.clone()]);
+            p.ty[at..at + w].copy_from_slice(&f.ty[src.clone()]);
+            p.mag[at..at + w].copy_from_slice(&f.mag[src]);
         }
+        p
     }
 
-    fn load(&mut self, f: &TangentFlow) {
-        let w = f.width;
-        for y in 0..f.height {
-            let at = (y + self.r) * self.stride + self.r;
-            let src = y * w..(y + 1) * w;
-            self.tx[at..at + w].copy_from_slice(&f.tx[src.clone()]);
-            self.ty[at..at + w].copy_from_slice(&f.ty[src.clone()]);
-            self.mag[at..at + w].copy_from_slice(&f.mag[src]);
+    /// The index of the first pixel of row `y`.
+    fn row(&self, y: usize) -> usize {
+        (y + self.r) * self.stride + self.r
+    }
+
+    /// The tangents back into `f`, which they were made from.
+    fn store(&self, f: &mut TangentFlow) {
+        let w = self.w;
+        for y in 0..self.h {
+            let at = self.row(y);
+            f.tx[y * w..(y + 1) * w].copy_from_slice(&self.tx[at..at + w]);
+            f.ty[y * w..(y + 1) * w].copy_from_slice(&self.ty[at..at + w]);
         }
     }
 
@@ -208,30 +230,32 @@ impl Padded {
     }
 }
 
-/// One pass of Kang's filter over the neighbours `offsets`:
+/// One pass of Kang's filter over the neighbours `offsets`, from `src`
+/// into the inside of `dst` (the same size; its frame stays zero):
 /// `t′(x) = normalise(Σ φ t(y) w_m w_d)` with `φ·w_d = t(x)·t(y)` and
 /// `w_m = ½(1 + tanh(ĝ(y) − ĝ(x)))` (the ½ cancels in the normalisation).
 /// A block of pixels at a time, one neighbour offset at a time over the
-/// whole block, so the inner loop runs over fixed-length arrays and
-/// vectorises; rows run in parallel.
-fn refine(pad: &Padded, offsets: &[(isize, isize)], out: &mut TangentFlow) {
-    let w = out.width;
+/// whole block, so the inner loops run over fixed-length arrays and
+/// vectorise; rows run in parallel.
+fn refine(src: &Padded, offsets: &[(isize, isize)], dst: &mut Padded) {
+    let (w, stride) = (src.w, src.stride);
     let deltas: Vec<isize> = offsets
         .iter()
-        .map(|&(dx, dy)| dy * pad.stride as isize + dx)
+        .map(|&(dx, dy)| dy * stride as isize + dx)
         .collect();
-    let rows = out
-        .tx
-        .par_chunks_exact_mut(w)
-        .zip(out.ty.par_chunks_exact_mut(w));
+    let first = src.row(0);
+    let rows = dst.tx[first..]
+        .par_chunks_mut(stride)
+        .zip(dst.ty[first..].par_chunks_mut(stride))
+        .take(src.h);
     rows.enumerate().for_each(|(y, (otx, oty))| {
-        let c = (y + pad.r) * pad.stride + pad.r;
+        let c = src.row(y);
         for x0 in (0..w).step_by(BLOCK) {
             let at = c + x0;
-            let [ctx, cty, cg] = pad.block(at);
+            let [ctx, cty, cg] = src.block(at);
             let (mut sx, mut sy) = ([0.0f32; BLOCK], [0.0f32; BLOCK]);
             for &d in &deltas {
-                let [utx, uty, ug] = pad.block((at as isize + d) as usize);
+                let [utx, uty, ug] = src.block((at as isize + d) as usize);
                 for i in 0..BLOCK {
                     let wgt =
                         (ctx[i] * utx[i] + cty[i] * uty[i]) * (1.0 + tanh_unit(ug[i] - cg[i]));
@@ -239,14 +263,16 @@ fn refine(pad: &Padded, offsets: &[(isize, isize)], out: &mut TangentFlow) {
                     sy[i] += wgt * uty[i];
                 }
             }
-            for i in 0..BLOCK.min(w - x0) {
+            for i in 0..BLOCK {
                 let len = (sx[i] * sx[i] + sy[i] * sy[i]).sqrt();
                 // A zero tangent stays zero; a cancelled sum keeps its direction.
-                if len > 1e-12 {
-                    otx[x0 + i] = sx[i] / len;
-                    oty[x0 + i] = sy[i] / len;
-                }
+                let turn = len > 1e-12;
+                sx[i] = if turn { sx[i] / len } else { ctx[i] };
+                sy[i] = if turn { sy[i] / len } else { cty[i] };
             }
+            let n = BLOCK.min(w - x0);
+            otx[x0..x0 + n].copy_from_slice(&sx[..n]);
+            oty[x0..x0 + n].copy_from_slice(&sy[..n]);
         }
     });
 }
