@@ -488,14 +488,18 @@ pub fn band_strength(depth: f32) -> f32 {
 }
 
 /// ρ per working pixel (`unit` photo pixels each, `w × h` of them): `base`,
-/// moved to each zone's own ρ by the zone's weight there (the zones do not
-/// overlap). Cost: O(w·h·zones).
+/// moved towards the own ρ of the zone that weighs most there, by its
+/// weight. Where zones overlap (the two brows' between eyes found close
+/// together) ρ stays within theirs, not the sum of their moves. Cost:
+/// O(w·h·zones).
 fn rho_map(zones: &[(Zone, f32)], base: f32, unit: f32, w: usize, h: usize) -> GrayF {
     GrayF::from_fn(w, h, |x, y| {
         let (px, py) = ((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
-        zones
+        let (weight, rho) = zones
             .iter()
-            .fold(base, |v, (z, r)| v + z.weight(px, py) * (r - base))
+            .map(|(z, r)| (z.weight(px, py), *r))
+            .fold((0.0, base), |a, b| if b.0 > a.0 { b } else { a });
+        base + weight * (rho - base)
     })
 }
 
@@ -1113,6 +1117,42 @@ mod tests {
         let flat = line_layer(img, None, face, &eyes, &plain);
         assert_eq!(count(&flat, true), 0);
         assert_eq!(count(&flat, false), 0);
+    }
+
+    #[test]
+    fn overlapping_zones_move_rho_no_further_than_one_does() {
+        let zone = |x0: f32| Zone {
+            x0,
+            y0: 0.0,
+            x1: x0 + 10.0,
+            y1: 10.0,
+            feather: 4.0,
+        };
+        // Two zones whose soft edges overlap over x 8..14: ρ never passes
+        // theirs there. Then two apart, each with its own ρ.
+        let map = rho_map(
+            &[(zone(0.0), 0.995), (zone(12.0), 0.995)],
+            0.99,
+            1.0,
+            24,
+            12,
+        );
+        for x in 0..24 {
+            let r = map.get(x, 5);
+            assert!((0.99..=0.995).contains(&r), "{x}: {r}");
+        }
+        assert_eq!(map.get(5, 5), 0.995);
+        assert_eq!(map.get(20, 5), 0.995);
+        let two = rho_map(
+            &[(zone(0.0), 0.998), (zone(30.0), 0.995)],
+            0.99,
+            1.0,
+            44,
+            12,
+        );
+        assert_eq!(two.get(5, 5), 0.998);
+        assert_eq!(two.get(35, 5), 0.995);
+        assert_eq!(two.get(22, 5), 0.99);
     }
 
     #[test]
