@@ -1093,6 +1093,15 @@ mod tests {
         (face, [eye(170), eye(70)])
     }
 
+    /// A 320-px photo of light skin (grey 200) darkened by `depth(x, y)`
+    /// grey levels at each pixel centre: the marks of a test.
+    fn skin_with(depth: impl Fn(f32, f32) -> f32) -> GrayImage {
+        GrayImage::from_fn(320, 320, |x, y| {
+            let d = depth(x as f32 + 0.5, y as f32 + 0.5);
+            image::Luma([(200.0 - d).round() as u8])
+        })
+    }
+
     /// Checks that of two equal marks on `img` (on [`zoned_face`]), the one
     /// in a zone with its own ρ is drawn and the other not, and that with
     /// `plain` (that ρ set to the face's) neither is: `near(p, in_zone)`
@@ -1164,11 +1173,7 @@ mod tests {
             let along = (1.0 - ((y - 167.5).abs() - 22.0).max(0.0) / 3.0).clamp(0.0, 1.0);
             along * (-(x - cx).powi(2) / (2.0 * 2.0 * 2.0)).exp()
         };
-        let img = GrayImage::from_fn(320, 320, |x, y| {
-            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
-            let depth = 12.0 * (crease(x, y, 160.0) + crease(x, y, 90.0));
-            image::Luma([(200.0 - depth).round() as u8])
-        });
+        let img = skin_with(|x, y| 12.0 * (crease(x, y, 160.0) + crease(x, y, 90.0)));
         let nose_rho = as_given().fdog.rho;
         // With the nose filtered as the rest of the face, neither is drawn.
         drawn_only_with_the_zones_rho(
@@ -1195,11 +1200,7 @@ mod tests {
             let along = (1.0 - ((x - 110.0).abs() - 25.0).max(0.0) / 3.0).clamp(0.0, 1.0);
             along * (-(y - cy).powi(2) / (2.0 * 1.5 * 1.5)).exp()
         };
-        let img = GrayImage::from_fn(320, 320, |x, y| {
-            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
-            let d = depth * (band(x, y, 80.0) + band(x, y, 200.0));
-            image::Luma([(200.0 - d).round() as u8])
-        });
+        let img = skin_with(|x, y| depth * (band(x, y, 80.0) + band(x, y, 200.0)));
         let brow_rho = as_given().fdog.rho;
         // With the brows filtered as the rest of the face, neither is drawn.
         drawn_only_with_the_zones_rho(
