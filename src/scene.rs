@@ -4,7 +4,7 @@
 
 use crate::face::{Similarity, WindowName};
 use crate::lines::bezier::{Cubic, Point};
-use crate::lines::coherent::{band_strength, split_ink, LineLayer};
+use crate::lines::coherent::{band_strength, split_ink, LineLayer, SplitInk};
 use crate::lines::fit::{densified, fit, Fit, FitParams};
 use crate::lines::outline::trace_outlines;
 use crate::lines::track::{chain_length, track};
@@ -340,11 +340,15 @@ pub const ART_LINE_RADIUS: f32 = 2.5;
 /// width of their ink as their strength (so a style that draws a line
 /// layer redraws them as wide as they were).
 /// Slivers the opening leaves at a fill's corners (chains shorter than two
-/// radii and dots, touching a fill) are dropped. Cost: four exact distance
+/// radii and dots, touching a fill) are dropped. Cost: three exact distance
 /// transforms, thinning and tracing, O(pixels), plus the fits.
 pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_border: bool) -> Scene {
     let (w, h) = (ink.width(), ink.height());
-    let (solid, lines) = split_ink(ink, ART_LINE_RADIUS);
+    let SplitInk {
+        solid,
+        lines,
+        depth,
+    } = split_ink(ink, ART_LINE_RADIUS);
     // Distances to the solid areas, to drop the slivers beside them.
     let to_solid = feature_transform(&solid).ok();
     let solid_dist2 = |x: usize, y: usize| to_solid.as_ref().map_or(u32::MAX, |ft| ft.dist2(x, y));
@@ -352,8 +356,6 @@ pub fn art_scene(ink: &Bitmap, min_area: usize, params: &FitParams, open_at_bord
     let tracks = track(&skeleton);
     // How deep in ink each skeleton pixel lies: the line's own width, which
     // the line layer's styling reproduces.
-    let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
-    let depth = feature_transform(&paper).ok();
     let strength_at = |(x, y): (u32, u32)| {
         depth
             .as_ref()

@@ -42,7 +42,7 @@ use super::teeth::teeth_filled;
 use super::track::{chain_length, track};
 use super::zones::{brow_zones, mouth_zone, nose_zone, Zone};
 use crate::face::Rect;
-use crate::raster::dt::feature_transform;
+use crate::raster::dt::{feature_transform, FeatureTransform};
 use crate::raster::edges::gaussian_blur;
 use crate::raster::flow::{
     fdog_lines, flow_dog, grow, hysteresis, line_strength, tangent_flow, Fdog, FdogParams,
@@ -245,7 +245,6 @@ pub fn line_layer(
     ];
     stretch(&mut work, face_box, params.min_contrast);
     let on_face = face_region(face, unit, ww as usize, wh as usize);
-    let flow = tangent_flow(&work, &params.flow);
     let tau_low = params.tau_low.max(params.fdog.tau);
     let lines_of = |he: &GrayF| {
         // Off the face a line must stand out, and so must what it grows
@@ -271,42 +270,53 @@ pub fn line_layer(
     // and shading contour of the skin.
     // The nose's and the brows' soft edges are filtered with their own ρ:
     // a per-pixel map, blended across each zone's soft edge.
-    let mut zones = Vec::new();
-    if params.nose_rho != params.fdog.rho {
-        zones.extend(nose_zone(face, eyes).map(|z| (z, params.nose_rho)));
-    }
-    if params.brow_rho != params.fdog.rho {
-        zones.extend(
-            brow_zones(face, eyes)
-                .into_iter()
-                .map(|z| (z, params.brow_rho)),
-        );
-    }
-    let rho_map = (!zones.is_empty())
-        .then(|| rho_map(&zones, params.fdog.rho, unit, ww as usize, wh as usize));
-    let first = Fdog::with_rho(&work, &flow, &params.fdog, rho_map.as_ref());
-    let mut he = first.he.clone();
-    let mut ink = lines_of(&he);
-    for _ in 1..params.passes.max(1) {
-        let pasted = GrayF::from_fn(ww as usize, wh as usize, |x, y| {
-            if ink.get(x, y) {
-                0.0
-            } else {
-                work.get(x, y)
-            }
-        });
-        he = first.pasted(&pasted, &ink, &flow, &params.fdog);
-        ink = lines_of(&he);
-    }
-    let mut strength = GrayF::from_fn(he.width(), he.height(), |x, y| line_strength(he.get(x, y)));
+    let full_size = || {
+        let flow = tangent_flow(&work, &params.flow);
+        let mut zones = Vec::new();
+        if params.nose_rho != params.fdog.rho {
+            zones.extend(nose_zone(face, eyes).map(|z| (z, params.nose_rho)));
+        }
+        if params.brow_rho != params.fdog.rho {
+            zones.extend(
+                brow_zones(face, eyes)
+                    .into_iter()
+                    .map(|z| (z, params.brow_rho)),
+            );
+        }
+        let rho_map = (!zones.is_empty())
+            .then(|| rho_map(&zones, params.fdog.rho, unit, ww as usize, wh as usize));
+        let first = Fdog::with_rho(&work, &flow, &params.fdog, rho_map.as_ref());
+        let mut he = first.he.clone();
+        let mut ink = lines_of(&he);
+        for _ in 1..params.passes.max(1) {
+            let pasted = GrayF::from_fn(ww as usize, wh as usize, |x, y| {
+                if ink.get(x, y) {
+                    0.0
+                } else {
+                    work.get(x, y)
+                }
+            });
+            he = first.pasted(&pasted, &ink, &flow, &params.fdog);
+            ink = lines_of(&he);
+        }
+        (he, ink)
+    };
     // The soft contours of the face where the FDoG has no line, at half
-    // size: pieces shorter than 8 % of the face would be clutter; nearer
+    // size, and the photo blurred for putting lines onto their edges, read
+    // only the photo: they are made beside the full-size filter, whose
+    // thresholds and pastes run on one core and would leave another idle.
+    let coarse = params.coarse && ww >= 16 && wh >= 16;
+    let ((he, mut ink), (extra, blurred)) = rayon::join(full_size, || {
+        let extra = coarse.then(|| coarse_lines(&work, params));
+        (extra, gaussian_blur(&work, 1.0))
+    });
+    let mut strength = GrayF::from_fn(he.width(), he.height(), |x, y| line_strength(he.get(x, y)));
+    // Coarse pieces shorter than 8 % of the face would be clutter; nearer
     // than 2 % of the face (3 px at least: a coarse pixel is two) to an FDoG
     // line, they are the same contour.
-    if params.coarse && ww >= 16 && wh >= 16 {
+    if let Some(extra) = extra {
         let min_piece = (0.08 * face_width / unit).max(8.0) as usize;
         let gap = (0.02 * face_width / unit).max(3.0);
-        let extra = coarse_lines(&work, params);
         add_far(
             &mut ink,
             &mut strength,
@@ -338,7 +348,11 @@ pub fn line_layer(
         let (px, py) = ((x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit);
         brows.iter().any(|z| z.weight(px, py) >= 0.5)
     };
-    let (mut solid, mut thin_ink) = split_ink_by(&ink, |x, y| {
+    let SplitInk {
+        mut solid,
+        lines: mut thin_ink,
+        depth,
+    } = split_ink_by(&ink, |x, y| {
         if in_brows(x, y) {
             params.brow_radius.min(params.solid_radius)
         } else {
@@ -371,8 +385,6 @@ pub fn line_layer(
             }
         }
     }
-    let paper = Bitmap::from_fn(ink.width(), ink.height(), |x, y| !ink.get(x, y));
-    let depth = feature_transform(&paper).ok();
     let skeleton = thin(&thin_ink);
     let tracks = track(&skeleton);
     let free = |p: Option<&(u32, u32)>| {
@@ -382,8 +394,7 @@ pub fn line_layer(
     // stop there.
     let chains = join_through(tracks.lines, |p| free(Some(&p)));
     // Step edges are drawn on the edge, not on its dark side where the
-    // FDoG finds them.
-    let blurred = gaussian_blur(&work, 1.0);
+    // FDoG finds them: `blurred` tells where the edge is.
     let to_photo = |(x, y): (u32, u32)| [(x as f32 + 0.5) * unit, (y as f32 + 0.5) * unit];
     let shifted = |pts: &[(u32, u32)], closed: bool, free_ends: [bool; 2]| -> Vec<Point> {
         let shifts: Vec<Point> = pts
@@ -800,24 +811,38 @@ fn smooth(v: &[f32], closed: bool, r: usize) -> Vec<f32> {
         .collect()
 }
 
+/// Ink split into solid areas and lines ([`split_ink`]), with how deep in
+/// the ink each pixel lies.
+pub struct SplitInk {
+    /// The solid areas: the ink more than the radius from paper, and the
+    /// ink within one pixel more than the radius of it.
+    pub solid: Bitmap,
+    /// The rest of the ink: the lines.
+    pub lines: Bitmap,
+    /// The exact distance transform of the paper, whose distance at an ink
+    /// pixel is how deep in the ink it lies; `None` when there is no paper.
+    pub depth: Option<FeatureTransform>,
+}
+
 /// Ink split into solid areas and thin lines by an opening of radius
 /// `radius`: ink more than `radius` pixels from paper is the core of a
 /// solid area, which takes all ink within one pixel more than `radius` of
 /// that core (its anti-aliased rim stays with it); the rest is lines.
-/// Cost: two exact distance transforms.
-pub fn split_ink(ink: &Bitmap, radius: f32) -> (Bitmap, Bitmap) {
+/// Cost: two exact distance transforms (the first is kept, as `depth`).
+pub fn split_ink(ink: &Bitmap, radius: f32) -> SplitInk {
     split_ink_by(ink, |_, _| radius)
 }
 
 /// [`split_ink`] with the radius read at each pixel: `radius(x, y)`.
-fn split_ink_by(ink: &Bitmap, radius: impl Fn(usize, usize) -> f32) -> (Bitmap, Bitmap) {
+fn split_ink_by(ink: &Bitmap, radius: impl Fn(usize, usize) -> f32) -> SplitInk {
     let (w, h) = (ink.width(), ink.height());
     let paper = Bitmap::from_fn(w, h, |x, y| !ink.get(x, y));
-    let core = match feature_transform(&paper) {
-        Ok(ft) => Bitmap::from_fn(w, h, |x, y| {
+    let depth = feature_transform(&paper).ok();
+    let core = match &depth {
+        Some(ft) => Bitmap::from_fn(w, h, |x, y| {
             ink.get(x, y) && ft.dist2(x, y) as f32 > radius(x, y).powi(2)
         }),
-        Err(_) => ink.clone(), // no paper at all: everything is solid
+        None => ink.clone(), // no paper at all: everything is solid
     };
     let solid = match feature_transform(&core) {
         Ok(ft) => Bitmap::from_fn(w, h, |x, y| {
@@ -826,7 +851,11 @@ fn split_ink_by(ink: &Bitmap, radius: impl Fn(usize, usize) -> f32) -> (Bitmap, 
         Err(_) => Bitmap::new(w, h),
     };
     let lines = Bitmap::from_fn(w, h, |x, y| ink.get(x, y) && !solid.get(x, y));
-    (solid, lines)
+    SplitInk {
+        solid,
+        lines,
+        depth,
+    }
 }
 
 #[cfg(test)]
