@@ -31,7 +31,7 @@
 //! no allocation per point (the `_into` variants reuse the canvas).
 
 use crate::raster::dt::{feature_transform_metric, DtError, FeatureTransform, Metric};
-use crate::raster::{floor, Bitmap, GrayF};
+use crate::raster::{Bitmap, GrayF};
 
 /// The straight-line correspondences `L` between the ink of two drawings of
 /// the same size.
@@ -273,16 +273,29 @@ pub fn frame_points(
 /// `0..=1`; NaN counts as 0. At `t = 0` and `t = 1` the points are exactly
 /// the integer pixels `u` and `v`. Cost: O(1) per point, no allocation.
 pub fn frame_points_at(c: &Correspondences, t: f32) -> impl Iterator<Item = [f32; 2]> + '_ {
-    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
-    c.pairs.iter().map(move |&[ux, uy, vx, vy]| {
-        let lerp = |u: u32, v: u32| {
-            let (u, v) = (u as f32, v as f32);
-            // `u + t (v − u)`: exactly u at t = 0 and exactly v at t = 1
-            // (integers below 2²⁴ are exact in f32).
-            u + t * (v - u)
-        };
-        [lerp(ux, vx), lerp(uy, vy)]
-    })
+    let t = clamped(t);
+    c.pairs.iter().map(move |pair| lerp_pair(pair, t))
+}
+
+/// `t` clamped to `0..=1`, NaN read as 0.
+fn clamped(t: f32) -> f32 {
+    if t.is_nan() {
+        0.0
+    } else {
+        t.clamp(0.0, 1.0)
+    }
+}
+
+/// The point of a pair `[ux, uy, vx, vy]` at `t` (in `0..=1`).
+#[inline(always)]
+fn lerp_pair(&[ux, uy, vx, vy]: &[u32; 4], t: f32) -> [f32; 2] {
+    let lerp = |u: u32, v: u32| {
+        let (u, v) = (u as f32, v as f32);
+        // `u + t (v − u)`: exactly u at t = 0 and exactly v at t = 1
+        // (integers below 2²⁴ are exact in f32).
+        u + t * (v - u)
+    };
+    [lerp(ux, vx), lerp(uy, vy)]
 }
 
 /// Frame `i` of `k` as a bi-level image: each point rounded to the nearest
@@ -351,48 +364,71 @@ pub fn splat_grey(c: &Correspondences, t: f32, acc: &mut [u16]) {
     if acc.len() != w * h {
         return;
     }
-    let add = |acc: &mut [u16], x: isize, y: isize, weight: u16| {
+    // The points' positions in sixteenths of a pixel, a batch at a time:
+    // that loop vectorises, and the scatter after it is left on its own.
+    const BATCH: usize = 64;
+    let (mut xs, mut ys) = ([0i32; BATCH], [0i32; BATCH]);
+    let t = clamped(t);
+    for batch in c.pairs.chunks(BATCH) {
+        for (pair, (x, y)) in batch.iter().zip(xs.iter_mut().zip(&mut ys)) {
+            let [px, py] = lerp_pair(pair, t);
+            (*x, *y) = (sixteenths(px), sixteenths(py));
+        }
+        for (&x, &y) in xs.iter().zip(&ys).take(batch.len()) {
+            splat_point(acc, w, h, x, y);
+        }
+    }
+}
+
+/// The farthest a point may lie from the origin, pixels, to be rounded to
+/// sixteenths exactly by [`sixteenths`]; points farther, possible only in
+/// hand-built correspondences, are dropped.
+const SPLAT_REACH: f32 = 524_288.0;
+
+/// `v` in sixteenths of a pixel, rounded: `⌊16 v + ½⌋`, which for `v` in
+/// `0..`[`SPLAT_REACH`] is exact in `f32` and so is the same as
+/// `16 ⌊v⌋ + ⌊16 (v − ⌊v⌋) + ½⌋`, the whole pixel and its rounded fraction
+/// (a fraction that rounds to 16 is the next pixel's 0, which weighs the
+/// same cells alike). Anything else is a position left of every image.
+#[inline(always)]
+fn sixteenths(v: f32) -> i32 {
+    if (0.0..SPLAT_REACH).contains(&v) {
+        (v * 16.0 + 0.5) as i32
+    } else {
+        i32::MIN
+    }
+}
+
+/// Adds one point's ink at `(x, y)` sixteenths of a pixel (see
+/// [`splat_grey`]) to the `w × h` coverage `acc`.
+#[inline(always)]
+fn splat_point(acc: &mut [u16], w: usize, h: usize, x: i32, y: i32) {
+    let (fx, fy) = ((x & 15) as u16, (y & 15) as u16);
+    let weights = [
+        (16 - fx) * (16 - fy),
+        fx * (16 - fy),
+        (16 - fx) * fy,
+        fx * fy,
+    ];
+    let (x0, y0) = ((x >> 4) as isize, (y >> 4) as isize);
+    // Inside, the four cells are written without a test each: a zero
+    // weight added changes nothing.
+    if x0 >= 0 && y0 >= 0 && (x0 as usize) + 1 < w && (y0 as usize) + 1 < h {
+        let i = y0 as usize * w + x0 as usize;
+        if let Some(cells) = acc.get_mut(i..i + w + 2) {
+            cells[0] = cells[0].saturating_add(weights[0]);
+            cells[1] = cells[1].saturating_add(weights[1]);
+            cells[w] = cells[w].saturating_add(weights[2]);
+            cells[w + 1] = cells[w + 1].saturating_add(weights[3]);
+            return;
+        }
+    }
+    for (k, weight) in weights.into_iter().enumerate() {
+        let (x, y) = (x0 + (k & 1) as isize, y0 + (k >> 1) as isize);
         if weight > 0 && x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
             let v = &mut acc[y as usize * w + x as usize];
             *v = v.saturating_add(weight);
         }
-    };
-    for [x, y] in frame_points_at(c, t) {
-        if !(x.is_finite() && y.is_finite()) || x.abs() > 1e9 || y.abs() > 1e9 {
-            continue;
-        }
-        let (x0, y0) = (floor(x), floor(y));
-        // Sixteenths of a pixel, rounded (16 = the next pixel) by adding a
-        // half and truncating, which for fractions that are not negative is
-        // `round` but for the last bit of a sum just under a half, without
-        // its call into libm; either way the same for every run.
-        let (fx, fy) = (
-            ((x - x0) * 16.0 + 0.5) as u16,
-            ((y - y0) * 16.0 + 0.5) as u16,
-        );
-        let weights = [
-            (16 - fx) * (16 - fy),
-            fx * (16 - fy),
-            (16 - fx) * fy,
-            fx * fy,
-        ];
-        let (x0, y0) = (x0 as isize, y0 as isize);
-        // Inside, the four cells are written without a test each: a zero
-        // weight added changes nothing.
-        if x0 >= 0 && y0 >= 0 && (x0 as usize) + 1 < w && (y0 as usize) + 1 < h {
-            let i = y0 as usize * w + x0 as usize;
-            if let Some(cells) = acc.get_mut(i..i + w + 2) {
-                cells[0] = cells[0].saturating_add(weights[0]);
-                cells[1] = cells[1].saturating_add(weights[1]);
-                cells[w] = cells[w].saturating_add(weights[2]);
-                cells[w + 1] = cells[w + 1].saturating_add(weights[3]);
-                continue;
-            }
-        }
-        add(acc, x0, y0, weights[0]);
-        add(acc, x0 + 1, y0, weights[1]);
-        add(acc, x0, y0 + 1, weights[2]);
-        add(acc, x0 + 1, y0 + 1, weights[3]);
     }
 }
 
@@ -560,6 +596,52 @@ mod tests {
         let mut small = vec![7u16; 5];
         splat_grey(&c, 0.5, &mut small);
         assert_eq!(small, vec![7; 5]);
+    }
+
+    /// The splat as its documentation defines it, one cell at a time: the
+    /// point's whole pixel and its fraction rounded to sixteenths (16 being
+    /// the next pixel's 0), each cell inside the image given its weight.
+    fn splat_by_definition(c: &Correspondences, t: f32) -> Vec<u16> {
+        let (w, h) = (c.width as i64, c.height as i64);
+        let mut acc = vec![0u16; (w * h) as usize];
+        for [x, y] in frame_points_at(c, t) {
+            let (x0, y0) = (x.floor(), y.floor());
+            let fx = ((x - x0) * 16.0).round() as u16;
+            let fy = ((y - y0) * 16.0).round() as u16;
+            for (dx, dy, weight) in [
+                (0, 0, (16 - fx) * (16 - fy)),
+                (1, 0, fx * (16 - fy)),
+                (0, 1, (16 - fx) * fy),
+                (1, 1, fx * fy),
+            ] {
+                let (cx, cy) = (x0 as i64 + dx, y0 as i64 + dy);
+                if (0..w).contains(&cx) && (0..h).contains(&cy) {
+                    let v = &mut acc[(cy * w + cx) as usize];
+                    *v = v.saturating_add(weight);
+                }
+            }
+        }
+        acc
+    }
+
+    proptest! {
+        #[test]
+        fn the_splat_is_its_definition(
+            w in 1u32..12, h in 1u32..12, t in 0.0f32..=1.0,
+            pairs in proptest::collection::vec([0u32..16, 0u32..16, 0u32..16, 0u32..16], 0..40),
+        ) {
+            let c = Correspondences {
+                width: w,
+                height: h,
+                metric: Metric::L2,
+                from_a: pairs.len(),
+                from_b: 0,
+                pairs,
+            };
+            let mut acc = vec![0u16; (w * h) as usize];
+            splat_grey(&c, t, &mut acc);
+            prop_assert_eq!(acc, splat_by_definition(&c, t));
+        }
     }
 
     #[test]
