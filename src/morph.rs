@@ -150,14 +150,25 @@ pub fn correspondences(
     }
     let n_a = ink_a.iter().filter(|&&p| p).count();
     let n_b = ink_b.iter().filter(|&&p| p).count();
-    let mut pairs = Vec::with_capacity(n_a + n_b);
-    // A's pixels look up B's feature transform, then B's pixels A's. The
-    // second transform reuses the first's memory: fresh memory costs a page
-    // fault per 4 KiB, a sizeable share of the time at a megapixel.
-    let mut ft = feature_transform_metric(b, metric).map_err(too_large)?;
-    push_pairs(&mut pairs, a, &ft, true);
-    ft.recompute(a, metric).map_err(too_large)?;
-    push_pairs(&mut pairs, b, &ft, false);
+    // A's pixels look up B's feature transform, and B's pixels A's: the two
+    // are independent and each transform is one thread's work, so they run
+    // side by side. A's pairs are made where all of them will be.
+    let (from_a, from_b) = rayon::join(
+        || {
+            let ft = feature_transform_metric(b, metric)?;
+            let mut pairs = Vec::with_capacity(n_a + n_b);
+            push_pairs(&mut pairs, a, &ft, true);
+            Ok(pairs)
+        },
+        || {
+            let ft = feature_transform_metric(a, metric)?;
+            let mut pairs = Vec::with_capacity(n_b);
+            push_pairs(&mut pairs, b, &ft, false);
+            Ok(pairs)
+        },
+    );
+    let mut pairs = from_a.map_err(too_large)?;
+    pairs.extend(from_b.map_err(too_large)?);
     Ok(Correspondences {
         width: w as u32,
         height: h as u32,
