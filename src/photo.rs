@@ -5,7 +5,9 @@
 
 use std::io::Cursor;
 
-use image::{ImageDecoder, ImageError, ImageFormat, ImageReader, Limits, RgbImage};
+use image::{
+    DynamicImage, GrayImage, ImageDecoder, ImageError, ImageFormat, ImageReader, Limits, RgbImage,
+};
 
 pub use crate::error::Limit;
 use crate::Error;
@@ -140,9 +142,12 @@ pub fn decode(bytes: &[u8], limits: DecodeLimits) -> Result<RgbImage, Error> {
     let orientation = decoder
         .orientation()
         .unwrap_or(image::metadata::Orientation::NoTransforms);
-    let mut img = image::DynamicImage::from_decoder(decoder).map_err(image_error)?;
+    let mut img = DynamicImage::from_decoder(decoder).map_err(image_error)?;
     img.apply_orientation(orientation);
-    let rgb = img.into_rgb8();
+    let rgb = match img {
+        DynamicImage::ImageLuma8(grey) => grey_to_rgb(&grey),
+        other => other.into_rgb8(),
+    };
     if rgb.width() < MIN_SIDE || rgb.height() < MIN_SIDE {
         return Err(Error::TooSmall {
             width: rgb.width(),
@@ -150,6 +155,19 @@ pub fn decode(bytes: &[u8], limits: DecodeLimits) -> Result<RgbImage, Error> {
         });
     }
     Ok(rgb)
+}
+
+/// A grey image as RGB, each level three times: what the image crate's
+/// `into_rgb8` makes of it, without its general colour conversion, which
+/// goes through floats and costs six times as long (line images and many
+/// scans are grey). Cost: one pass.
+fn grey_to_rgb(grey: &GrayImage) -> RgbImage {
+    let (w, h) = grey.dimensions();
+    let mut raw = Vec::with_capacity(grey.as_raw().len() * 3);
+    for &v in grey.as_raw() {
+        raw.extend_from_slice(&[v, v, v]);
+    }
+    RgbImage::from_raw(w, h, raw).expect("three bytes a pixel")
 }
 
 /// The image crate's error as ours: running out of data is a truncated
@@ -235,6 +253,18 @@ mod tests {
         let e = l.check(10_000, 10_000, 8, true).unwrap_err().to_string();
         assert!(e.contains("MiB"), "{e}");
         assert!(l.check(4000, 3000, 3, false).is_ok());
+    }
+
+    #[test]
+    fn grey_is_expanded_as_the_image_crate_expands_it() {
+        let grey = GrayImage::from_fn(37, 41, |x, y| image::Luma([(x * 7 + y * 31) as u8]));
+        let theirs = DynamicImage::ImageLuma8(grey.clone()).into_rgb8();
+        assert_eq!(grey_to_rgb(&grey), theirs);
+        // And a grey PNG decodes to it.
+        let mut png = Vec::new();
+        grey.write_to(&mut Cursor::new(&mut png), ImageFormat::Png)
+            .unwrap();
+        assert_eq!(decode(&png, DecodeLimits::default()).unwrap(), theirs);
     }
 
     #[test]
