@@ -316,9 +316,15 @@ pub fn run_morph(a: MorphArgs, quiet: bool) -> Result<(), CliError> {
     let (kind, opts) = a.flags.options(&inputs)?;
     let style = a.flags.style.load()?;
     let progress = Progress::new(!quiet, 2, "reading");
-    let ia = line_image(&a.a, &a.limits)?;
+    // The two are read side by side; A's error, if both fail, is the one
+    // reported.
+    let (ia, ib) = rayon::join(
+        || line_image(&a.a, &a.limits),
+        || line_image(&a.b, &a.limits),
+    );
+    let ia = ia?;
     progress.set(1);
-    let ib = line_image(&a.b, &a.limits)?;
+    let ib = ib?;
     progress.set(2);
     if (ia.width(), ia.height()) != (ib.width(), ib.height()) {
         return Err(CliError::usage(format!(
