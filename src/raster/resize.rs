@@ -3,6 +3,8 @@
 //! pixels, and area-average reduction, used to analyse a large face at a
 //! working size.
 
+use rayon::prelude::*;
+
 use super::GrayF;
 
 /// Keys' cubic convolution parameter. `-0.5` makes the kernel Catmull-Rom,
@@ -138,8 +140,8 @@ pub fn enlarge(img: &GrayF, factor: f32) -> GrayF {
 /// Meant for reducing; an output side not smaller than the input's is
 /// resampled the same way, which for enlarging is nearest-neighbour-like.
 ///
-/// Cost: separable, about `w/ow + 1` multiply-adds per pixel per pass, one
-/// intermediate image of `ow × h` floats.
+/// Cost: separable, about `w/ow + 1` multiply-adds per pixel per pass
+/// (rows in parallel), one intermediate image of `ow × h` floats.
 pub fn shrink(img: &GrayF, ow: usize, oh: usize) -> GrayF {
     let (w, h) = (img.width(), img.height());
     if w == 0 || h == 0 || ow == 0 || oh == 0 {
@@ -147,25 +149,31 @@ pub fn shrink(img: &GrayF, ow: usize, oh: usize) -> GrayF {
     }
     let xs = area_taps(w, ow);
     let ys = area_taps(h, oh);
+    // Rows are independent in both passes: they run in parallel, each
+    // summed in the same order whatever the thread count.
     let mut tmp = vec![0.0f32; ow * h];
-    for (row_in, row_out) in img.as_slice().chunks_exact(w).zip(tmp.chunks_exact_mut(ow)) {
-        for (o, (first, weights)) in row_out.iter_mut().zip(&xs) {
-            *o = weights
-                .iter()
-                .zip(&row_in[*first..])
-                .map(|(wt, v)| wt * v)
-                .sum();
-        }
-    }
-    let mut out = GrayF::new(ow, oh);
-    for (row_out, (first, weights)) in out.as_mut_slice().chunks_exact_mut(ow).zip(&ys) {
-        for (k, &wt) in weights.iter().enumerate() {
-            let src = &tmp[(first + k) * ow..][..ow];
-            for (o, &v) in row_out.iter_mut().zip(src) {
-                *o += wt * v;
+    let rows = img.as_slice().par_chunks_exact(w);
+    rows.zip(tmp.par_chunks_exact_mut(ow))
+        .for_each(|(row_in, row_out)| {
+            for (o, (first, weights)) in row_out.iter_mut().zip(&xs) {
+                *o = weights
+                    .iter()
+                    .zip(&row_in[*first..])
+                    .map(|(wt, v)| wt * v)
+                    .sum();
             }
-        }
-    }
+        });
+    let mut out = GrayF::new(ow, oh);
+    let rows = out.as_mut_slice().par_chunks_exact_mut(ow);
+    rows.zip(ys.par_iter())
+        .for_each(|(row_out, (first, weights))| {
+            for (k, &wt) in weights.iter().enumerate() {
+                let src = &tmp[(first + k) * ow..][..ow];
+                for (o, &v) in row_out.iter_mut().zip(src) {
+                    *o += wt * v;
+                }
+            }
+        });
     out
 }
 
