@@ -670,13 +670,7 @@ impl Animation {
                         let one = GREY_ONE as usize;
                         let shades: [[u8; 3]; GREY_ONE as usize + 1] =
                             std::array::from_fn(|g| mix(g as f32 / one as f32));
-                        surface.clear(shades[0]);
-                        for (k, g) in canvas.grey.iter_mut().enumerate() {
-                            if *g > 0 {
-                                surface.set(k, shades[(*g as usize).min(one)]);
-                                *g = 0;
-                            }
-                        }
+                        surface.paint_levels(&mut canvas.grey, &shades);
                     }
                 }
             }

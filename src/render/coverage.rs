@@ -448,6 +448,24 @@ pub trait Surface: Sized + Send {
     /// Paints `color` at `opacity` over the pixels by the coverage in `cov`
     /// under `rule`, and clears it.
     fn composite(&mut self, cov: &mut Coverage, rule: FillRule, color: [u8; 3], opacity: f32);
+
+    /// Paints every pixel `i` (row-major, as far as both reach) opaque in
+    /// `shades[level[i]]` (a level past the last shade takes the last) and
+    /// zeroes `level`: a frame of grey levels through its palette.
+    fn paint_levels(&mut self, level: &mut [u16], shades: &[[u8; 3]]) {
+        let Some(&last) = shades.last() else {
+            return;
+        };
+        // Most of a frame is bare paper: cleared to it at once, and only
+        // the rest painted.
+        self.clear(shades[0]);
+        for (i, g) in level.iter_mut().enumerate() {
+            if *g > 0 {
+                self.set(i, shades.get(*g as usize).copied().unwrap_or(last));
+                *g = 0;
+            }
+        }
+    }
 }
 
 /// `dst` moved towards `ink` by `a` (`0..=1`), rounded to a byte.
@@ -527,6 +545,24 @@ impl Surface for LumaCanvas {
         let data = &mut self.data;
         let ink = luma_of(r, g, b) as f32;
         cov.resolve(rule, |i, c| data[i] = blend(data[i], ink, c * opacity));
+    }
+
+    /// Each shade's luma is taken once, and every pixel written from that
+    /// table: a byte a pixel, so the pass over paper costs no more than the
+    /// clear it replaces.
+    fn paint_levels(&mut self, level: &mut [u16], shades: &[[u8; 3]]) {
+        let lumas: Vec<u8> = shades.iter().map(|&[r, g, b]| luma_of(r, g, b)).collect();
+        let Some(&last) = lumas.last() else {
+            return;
+        };
+        if level.len() < self.data.len() {
+            self.data.fill(lumas[0]);
+        }
+        for (v, g) in self.data.iter_mut().zip(level.iter_mut()) {
+            *v = lumas.get(*g as usize).copied().unwrap_or(last);
+            *g = 0;
+        }
+        level.iter_mut().skip(self.data.len()).for_each(|g| *g = 0);
     }
 }
 
@@ -866,6 +902,38 @@ mod tests {
         }
         cov.resolve(FillRule::Winding, |i, c| out[i] = c);
         assert_eq!(out, [1.0; 8]);
+    }
+
+    #[test]
+    fn painting_levels_is_clearing_and_setting_each_inked_pixel() {
+        let shades: Vec<[u8; 3]> = (0..=8u8)
+            .map(|g| [255 - 20 * g, 250 - 25 * g, 240 - 30 * g])
+            .collect();
+        // Levels 9 and 10 lie past the last shade, which they take.
+        let levels: Vec<u16> = (0..30u16).map(|i| (i * 7) % 11).collect();
+        let mut fast = LumaCanvas::new(6, 5).unwrap();
+        let mut left = levels.clone();
+        fast.paint_levels(&mut left, &shades);
+        assert!(left.iter().all(|&g| g == 0));
+        let mut slow = LumaCanvas::new(6, 5).unwrap();
+        slow.clear(shades[0]);
+        for (i, &g) in levels.iter().enumerate() {
+            if g > 0 {
+                slow.set(i, shades[(g as usize).min(8)]);
+            }
+        }
+        assert_eq!(fast.data(), slow.data());
+        // The colour canvas paints by the trait's own loop: its luma is the
+        // grey canvas's.
+        let mut rgba = Pixmap::new(6, 5).unwrap();
+        let mut left = levels.clone();
+        rgba.paint_levels(&mut left, &shades);
+        let luma: Vec<u8> = rgba
+            .data()
+            .chunks_exact(4)
+            .map(|p| luma_of(p[0], p[1], p[2]))
+            .collect();
+        assert_eq!(luma, fast.data());
     }
 
     #[test]
