@@ -270,6 +270,7 @@ pub fn line_layer(
     // and shading contour of the skin.
     // The nose's and the brows' soft edges are filtered with their own ρ:
     // a per-pixel map, blended across each zone's soft edge.
+    let brows = brow_zones(face, eyes);
     let full_size = || {
         let flow = tangent_flow(&work, &params.flow);
         let mut zones = Vec::new();
@@ -277,11 +278,7 @@ pub fn line_layer(
             zones.extend(nose_zone(face, eyes).map(|z| (z, params.nose_rho)));
         }
         if params.brow_rho != params.fdog.rho {
-            zones.extend(
-                brow_zones(face, eyes)
-                    .into_iter()
-                    .map(|z| (z, params.brow_rho)),
-            );
+            zones.extend(brows.iter().map(|&z| (z, params.brow_rho)));
         }
         let rho_map = (!zones.is_empty())
             .then(|| rho_map(&zones, params.fdog.rho, unit, ww as usize, wh as usize));
@@ -338,7 +335,6 @@ pub fn line_layer(
     // its middle, or an outline round it, where a draughtsman fills it in.
     // Its middle between two edges is filled first, then the band is solid
     // from a smaller depth than elsewhere.
-    let brows = brow_zones(face, eyes);
     let brow_hole = (BROW_HOLE_SIDE * face_width / unit).powi(2) as usize;
     for z in &brows {
         let rect = [z.x0 / unit, z.y0 / unit, z.x1 / unit, z.y1 / unit];
