@@ -201,7 +201,7 @@ pub fn encode_grey_png(
 
 /// The deflate level of a drawing's PNG (not `fast`). With no row filter,
 /// level 3 both beats the encoder's default (level 6 after adaptive
-/// filtering) on size and takes half its time or less: 10–26 % smaller
+/// filtering) on size and takes half its time or less: 10–37 % smaller
 /// and 2–3.4× faster on line drawings, hatching and two-tone fills of
 /// 640–1024 px (a 1024-px line drawing: 130 KB in 27 ms against 144 KB in
 /// 61 ms).
