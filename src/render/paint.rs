@@ -170,7 +170,11 @@ pub fn to_rgb(pixmap: &Pixmap) -> image::RgbImage {
 /// bytes to filter and compress, and a smaller file), else 8-bit RGB.
 /// `fast` trades size for speed (animation frames). Cost: one pass to
 /// test and pack the pixels, then the encoder's.
-pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), image::ImageError> {
+pub fn encode_png(
+    pixmap: &Pixmap,
+    fast: bool,
+    out: &mut Vec<u8>,
+) -> Result<(), png::EncodingError> {
     let px = pixmap.data();
     let (w, h) = (pixmap.width(), pixmap.height());
     if px.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]) {
@@ -181,7 +185,7 @@ pub fn encode_png(pixmap: &Pixmap, fast: bool, out: &mut Vec<u8>) -> Result<(), 
         to_rgb(pixmap).as_raw(),
         w,
         h,
-        image::ExtendedColorType::Rgb8,
+        png::ColorType::Rgb,
         fast,
         out,
     )
@@ -195,8 +199,8 @@ pub fn encode_grey_png(
     h: u32,
     fast: bool,
     out: &mut Vec<u8>,
-) -> Result<(), image::ImageError> {
-    encode_png_as(luma, w, h, image::ExtendedColorType::L8, fast, out)
+) -> Result<(), png::EncodingError> {
+    encode_png_as(luma, w, h, png::ColorType::Grayscale, fast, out)
 }
 
 /// The deflate level of a drawing's PNG (not `fast`). With no row filter,
@@ -207,57 +211,36 @@ pub fn encode_grey_png(
 /// 61 ms).
 const DRAWING_LEVEL: u8 = 3;
 
-/// `raw` as a PNG of `colour` (8-bit grey or RGB) into `out`. A drawing is
-/// paper with ink on it: its rows are long runs of one value, which
+/// `raw` as an 8-bit PNG of `colour` into `out` (cleared first). A drawing
+/// is paper with ink on it: its rows are long runs of one value, which
 /// deflate matches as they are, while a row filter turns each anti-aliased
-/// edge into differences that match nothing; so unless `fast` (the
-/// encoder's fastest setting, for animation frames), no filter and
-/// [`DRAWING_LEVEL`].
+/// edge into differences that match nothing; so no filter and
+/// [`DRAWING_LEVEL`]. `fast` (animation frames) is the encoder's fastest
+/// setting instead, whose run-length matcher needs the adaptive filters
+/// (unfiltered it writes 2.4 times the bytes).
 fn encode_png_as(
     raw: &[u8],
     w: u32,
     h: u32,
-    colour: image::ExtendedColorType,
+    colour: png::ColorType,
     fast: bool,
     out: &mut Vec<u8>,
-) -> Result<(), image::ImageError> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    use image::ImageEncoder;
+) -> Result<(), png::EncodingError> {
     out.clear();
-    if fast {
-        return PngEncoder::new_with_quality(
-            &mut *out,
-            CompressionType::Fast,
-            FilterType::Adaptive,
-        )
-        .write_image(raw, w, h, colour);
-    }
-    let colour = match colour {
-        image::ExtendedColorType::L8 => png::ColorType::Grayscale,
-        image::ExtendedColorType::Rgb8 => png::ColorType::Rgb,
-        other => {
-            return Err(image::ImageError::Unsupported(
-                image::error::UnsupportedError::from_format_and_kind(
-                    image::ImageFormat::Png.into(),
-                    image::error::UnsupportedErrorKind::Color(other),
-                ),
-            ))
-        }
-    };
-    let failed = |e: png::EncodingError| {
-        image::ImageError::Encoding(image::error::EncodingError::new(
-            image::ImageFormat::Png.into(),
-            e,
-        ))
-    };
     let mut enc = png::Encoder::new(&mut *out, w, h);
     enc.set_color(colour);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_filter(png::Filter::NoFilter);
-    enc.set_deflate_compression(png::DeflateCompression::Level(DRAWING_LEVEL));
-    let mut writer = enc.write_header().map_err(failed)?;
-    writer.write_image_data(raw).map_err(failed)?;
-    writer.finish().map_err(failed)
+    // The compression first: setting it picks a filter, which is then set.
+    if fast {
+        enc.set_compression(png::Compression::Fast);
+        enc.set_filter(png::Filter::Adaptive);
+    } else {
+        enc.set_deflate_compression(png::DeflateCompression::Level(DRAWING_LEVEL));
+        enc.set_filter(png::Filter::NoFilter);
+    }
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(raw)?;
+    writer.finish()
 }
 
 #[cfg(test)]
