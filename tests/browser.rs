@@ -198,6 +198,11 @@ fn browse_once(
             "--disable-sync",
             "--disable-quic",
             "--hide-scrollbars",
+            // A screenshot waits for every tile to be rastered: without it,
+            // on a loaded machine, a corner of the page came out blank (a
+            // lottie-web frame missed the lower right of the face, three
+            // tries alike).
+            "--run-all-compositor-stages-before-draw",
             "--enable-logging=stderr",
             "--v=0",
         ])
